@@ -20,8 +20,8 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from . import envs, policy
-from .mdp import FiniteMDP
+from rlbook import envs, policy
+from rlbook.mdp import FiniteMDP
 
 __version__ = "0.1.0"
 

@@ -31,9 +31,16 @@ import scipy.sparse as sp
 from scipy.sparse import csgraph
 from scipy.sparse import linalg as spla
 
-from . import policy as _policy
-from ._validation import RNGLike, check_count, check_gamma, check_positive, check_rng, unknown_name
-from .mdp import FiniteMDP
+from rlbook import policy as _policy
+from rlbook._validation import (
+    RNGLike,
+    check_count,
+    check_gamma,
+    check_positive,
+    check_rng,
+    unknown_name,
+)
+from rlbook.mdp import FiniteMDP
 
 __all__ = [
     "DPResult",

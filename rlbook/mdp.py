@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from ._validation import (
+from rlbook._validation import (
     PROB_TOL,
     RNGLike,
     as_array,
@@ -391,7 +391,7 @@ class FiniteMDP:
         FiniteMDP
             States and actions numbered as in ``table``.
         """
-        from ._gym import transitions_to_outcomes
+        from rlbook.interop.gymnasium import transitions_to_outcomes
 
         arrays, terminal, allowed = transitions_to_outcomes(table, n_actions, initial)
         return cls.from_outcomes(
@@ -429,7 +429,7 @@ class FiniteMDP:
         >>> mdp.n_states, mdp.n_actions, int(mdp.terminal.sum())
         (16, 4, 5)
         """
-        from ._gym import from_gymnasium
+        from rlbook.interop.gymnasium import from_gymnasium
 
         return from_gymnasium(cls, env, gamma=gamma, **labels)
 
@@ -449,7 +449,7 @@ class FiniteMDP:
         gymnasium.Env
             The simulator; ``info["action_mask"]`` gives A(s).
         """
-        from ._gym import FiniteMDPEnv
+        from rlbook.interop.gymnasium import FiniteMDPEnv
 
         return FiniteMDPEnv(self, render_mode=render_mode)
 
@@ -678,7 +678,7 @@ class FiniteMDP:
         """Sample the outcomes of the pairs ``idx = s * A + a``, checked by the caller.
 
         The simulator of :meth:`step` without its checks, for loops that choose only allowed
-        actions (:class:`rlbook.episodes.Episodes` checks each batch more cheaply).
+        actions (:class:`rlbook.engine.episodes.Episodes` checks each batch more cheaply).
         """
         if self.deterministic:
             k = self.indptr[idx]

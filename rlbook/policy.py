@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import RNGLike, check_positive, check_probability, check_rng
+from rlbook._validation import RNGLike, check_positive, check_probability, check_rng
 
 
 def row_max(Q: np.ndarray) -> np.ndarray:

@@ -28,7 +28,7 @@ def one_error_line(err):
 
 def test_list_shows_every_environment_algorithm_and_figure(capsys):
     import rlbook as rl
-    from rlbook import algorithms
+    from rlbook.cli import catalogue as algorithms
 
     status, out, _ = run(capsys, "list")
     assert status == 0
@@ -143,7 +143,7 @@ def test_run_epsilon_greedy_summary_json_and_plot(capsys, tmp_path):
 
 
 def test_run_every_bandit_method_with_its_defaults(capsys):
-    from rlbook import algorithms
+    from rlbook.cli import catalogue as algorithms
 
     for name in algorithms.names("bandit"):
         status, out, err = run(capsys, "run", name, "--runs", "20", "--steps", "50")
@@ -229,7 +229,7 @@ def test_learning_bad_input(capsys, argv, fragment):
 
 
 def test_every_learning_method_runs_from_the_command_line(capsys):
-    from rlbook import algorithms
+    from rlbook.cli import catalogue as algorithms
 
     names = algorithms.names("learning")
     assert {"sarsa", "q-learning", "double-q-learning", "q-lambda", "actor-critic",

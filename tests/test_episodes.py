@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook.episodes import Episodes, GymBatch, simulator
+from rlbook.engine.episodes import Episodes, GymBatch, simulator
 
 
 def play(env, policy_fn, *, episodes, runs, max_steps=None, seed=0):

@@ -38,7 +38,7 @@ def test_policy_evaluation_figure_shows_figure_4_1():
     result = figures.make("dp-gridworld-policy-evaluation", quick=True)
     values = result.data["values"]
     assert np.all(values[0] == 0)
-    for i, k in enumerate(figures.dp.FIGURE_4_1_SWEEPS[1:5], start=1):
+    for i, k in enumerate(figures.ch04_dp.FIGURE_4_1_SWEEPS[1:5], start=1):
         np.testing.assert_allclose(values[i, :2], FIGURE_4_1[k], atol=0.051)  # book: 1 decimal
     assert values[5, 0].round(0).tolist() == [0, -14, -20, -22]
     # The book's observation: from k = 3 on, the greedy policy is already optimal

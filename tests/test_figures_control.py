@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from rlbook import figures
-from rlbook.figures import control
+from rlbook.figures import ch06_control as control
 
 NAMES = [
     "td-windy-gridworld",

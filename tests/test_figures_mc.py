@@ -9,7 +9,7 @@ import pytest
 
 import rlbook as rl
 from rlbook import figures
-from rlbook.figures import mc as chapter5
+from rlbook.figures import ch05_mc as chapter5
 
 NAMES = [
     "mc-blackjack-prediction",

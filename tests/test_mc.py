@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook import _mc_checks
+from rlbook.mc import _checks as _mc_checks
 
 #: The value of blackjack state (13, 2, usable ace) under "stick only on 20 or 21" as the book
 #: gives it (section 5.5, from 100 million episodes).

@@ -11,15 +11,27 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PUBLIC_MODULES = ["rlbook.mdp", "rlbook.policy", "rlbook.dp", "rlbook.plot", "rlbook.envs",
-                  "rlbook.envs.grid", "rlbook.envs.walks", "rlbook.envs.gambler",
-                  "rlbook.envs.car_rental", "rlbook.envs.blackjack", "rlbook.envs.bias",
-                  "rlbook.figures", "rlbook.figures.dp", "rlbook.render", "rlbook.algorithms",
-                  "rlbook.episodes", "rlbook.cli", "rlbook.bandits", "rlbook.figures.mc",
-                  "rlbook.bandit_problems", "rlbook.figures.bandits", "rlbook.mc",
-                  "rlbook.td_prediction", "rlbook.td_batch", "rlbook.td", "rlbook.td_control",
-                  "rlbook.td_multistep", "rlbook.td_actor_critic", "rlbook.figures.td",
-                  "rlbook.figures.traces", "rlbook.figures.control"]  # fmt: skip
+
+
+def _public_modules() -> list[str]:
+    """Every module of the package whose dotted path has no private part (``_name``)."""
+    names = []
+    for path in sorted((ROOT / "rlbook").rglob("*.py")):
+        parts = list(path.relative_to(ROOT).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        if parts[-1] == "__main__" or any(part.startswith("_") for part in parts):
+            continue
+        names.append(".".join(parts))
+    return names
+
+
+PUBLIC_MODULES = _public_modules()
+
+
+def test_public_modules_are_discovered():
+    assert {"rlbook", "rlbook.td.control", "rlbook.figures.ch02_bandits"} <= set(PUBLIC_MODULES)
+    assert "rlbook.mc._checks" not in PUBLIC_MODULES
 
 
 def public_functions():

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook import _learn, td_control
-from rlbook._traces import TRACES, TracedTable
+from rlbook.engine import learn as _learn
+from rlbook.engine.traces import TRACES, TracedTable
+from rlbook.td import control as td_control
 
 CONTROL = {
     "sarsa": rl.td.sarsa,

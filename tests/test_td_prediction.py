@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook.episodes import Episodes
+from rlbook.engine.episodes import Episodes
 
 
 def walk5():

@@ -24,8 +24,8 @@ from typing import Any
 
 import gymnasium as gym
 
-from .._validation import did_you_mean, unknown_name
-from ..mdp import FiniteMDP
+from rlbook._validation import did_you_mean, unknown_name
+from rlbook.mdp import FiniteMDP
 
 #: name -> (module, builder function, gymnasium id)
 ENVIRONMENTS = {
@@ -145,7 +145,7 @@ def make_gymnasium(name: str, render_mode: str | None = None, **options: Any) ->
 def __getattr__(name: str) -> Any:
     # The ASCII-map builder lives in .grid; import it on first use.
     if name == "from_ascii":
-        from .grid import from_ascii
+        from rlbook.envs.grid import from_ascii
 
         return from_ascii
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

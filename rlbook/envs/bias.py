@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import check_count, check_positive, check_real
-from ..mdp import FiniteMDP
+from rlbook._validation import check_count, check_positive, check_real
+from rlbook.mdp import FiniteMDP
 
 #: The two states that decide, and the terminal state.
 STATES = ("A", "B", "end")

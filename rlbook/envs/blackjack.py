@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mdp import FiniteMDP
+from rlbook.mdp import FiniteMDP
 
 #: Probability of drawing a card of value 1 (ace) .. 10 from the infinite deck.
 CARD_PROBS = (1 / 13,) * 9 + (4 / 13,)

@@ -7,8 +7,8 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.special
 
-from .._validation import check_count, check_gamma, check_real
-from ..mdp import FiniteMDP
+from rlbook._validation import check_count, check_gamma, check_real
+from rlbook.mdp import FiniteMDP
 
 #: Exercise 4.7: more than this many cars kept overnight at a location need a second lot ...
 PARKING_LIMIT = 10

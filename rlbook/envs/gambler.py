@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import check_count, check_probability
-from ..mdp import FiniteMDP
+from rlbook._validation import check_count, check_probability
+from rlbook.mdp import FiniteMDP
 
 
 def gambler(*, ph: float = 0.4, goal: int = 100) -> FiniteMDP:

@@ -25,8 +25,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .._validation import check_probability, check_real, did_you_mean
-from ..mdp import FiniteMDP
+from rlbook._validation import check_probability, check_real, did_you_mean
+from rlbook.mdp import FiniteMDP
 
 #: Map symbol of a floor cell: an ordinary state.
 FLOOR = "."

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .._validation import check_count, check_real
-from ..mdp import FiniteMDP
+from rlbook._validation import check_count, check_real
+from rlbook.mdp import FiniteMDP
 
 #: The two actions of every walk.
 ACTIONS = ("left", "right")

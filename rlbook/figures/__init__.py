@@ -29,10 +29,10 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from .._validation import unknown_name
+from rlbook._validation import unknown_name
 
 #: The chapter modules, in the order of the course.
-CHAPTERS = ("bandits", "dp", "mc", "td", "traces", "control")
+CHAPTERS = ("ch02_bandits", "ch04_dp", "ch05_mc", "ch06_td", "ch12_traces", "ch06_control")
 
 
 @dataclasses.dataclass(frozen=True)

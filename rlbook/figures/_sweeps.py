@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 from matplotlib.axes import Axes
 
-from .. import dp, envs
-from .. import policy as pol
-from .._validation import RNGLike
-from ..mdp import FiniteMDP
+from rlbook import dp, envs
+from rlbook import policy as pol
+from rlbook._validation import RNGLike
+from rlbook.mdp import FiniteMDP
 
 #: The step sizes of the sweeps: 0 (the initial values' error, no call needed), small steps
 #: where the curves of large n or lambda have their minimum, then 0.1 apart up to 1.

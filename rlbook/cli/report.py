@@ -61,7 +61,7 @@ def tail_mean(values: np.ndarray, level_z: float = 1.959964) -> tuple[float, flo
 # ---------------------------------------------------------------------- dynamic programming
 def report_dp(run: Run) -> None:
     """Print the value table and greedy policy of a DP solve; save JSON and a picture."""
-    from .render import format_policy, format_values
+    from rlbook.render import format_policy, format_values
 
     mdp, result = run.problem, run.result
     what = "improvement steps" if run.algorithm.name == "policy-iteration" else "sweeps"
@@ -95,7 +95,7 @@ def report_dp(run: Run) -> None:
 def _plot_dp(run: Run) -> None:
     from matplotlib.figure import Figure
 
-    from . import plot
+    from rlbook import plot
 
     mdp, result = run.problem, run.result
     if mdp.grid_shape is not None:
@@ -147,7 +147,7 @@ def report_bandit(run: Run) -> None:
 def _plot_bandit(run: Run, rewards: np.ndarray, optimal: np.ndarray) -> None:
     from matplotlib.figure import Figure
 
-    from . import plot
+    from rlbook import plot
 
     fig = Figure(figsize=(7, 6.5), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
@@ -166,7 +166,7 @@ def _plot_bandit(run: Run, rewards: np.ndarray, optimal: np.ndarray) -> None:
 def report_learning(run: Run) -> None:
     """Summarise a learning run: returns and lengths over the last 10% of episodes, then the
     greedy policy with its values (control) or the values and their error (prediction)."""
-    from .render import format_policy, format_values
+    from rlbook.render import format_policy, format_values
 
     mdp, result = run.problem, run.result
     returns = np.atleast_2d(result.returns)
@@ -189,7 +189,7 @@ def report_learning(run: Run) -> None:
     }  # fmt: skip
     digits = 2
     if hasattr(result, "Q"):
-        from .policy import greedy
+        from rlbook.policy import greedy
 
         Q = result.Q if np.ndim(result.Q) == 2 else result.Q.mean(axis=0)
 
@@ -211,8 +211,8 @@ def report_learning(run: Run) -> None:
         print(format_values(mdp, V, digits=2 if np.abs(V).max() < 10 else 1))
         payload.update(V=V.tolist(), policy=pi.tolist())
     else:
-        from . import dp
-        from . import policy as pol
+        from rlbook import dp
+        from rlbook import policy as pol
 
         V = np.atleast_2d(result.V).mean(axis=0)
         target = pol.uniform(mdp) if run.evaluated is None else run.evaluated
@@ -234,7 +234,7 @@ def report_learning(run: Run) -> None:
 def _plot_learning(run: Run, returns: np.ndarray) -> None:
     from matplotlib.figure import Figure
 
-    from . import plot
+    from rlbook import plot
 
     fig = Figure(figsize=(7, 4.2), layout="constrained")
     ax = fig.subplots()

@@ -12,7 +12,7 @@ the mean curves, "% optimal action" in percent as drawn.
 
 Examples
 --------
->>> from rlbook.figures import bandits as chapter2
+>>> from rlbook.figures import ch02_bandits as chapter2
 >>> result = chapter2.epsilon_greedy(rng=0, runs=20, steps=50)
 >>> result.data["epsilon"].tolist(), result.data["percent_optimal"].shape
 ([0.0, 0.01, 0.1], (3, 50))
@@ -27,9 +27,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .. import bandits, plot
-from .._validation import RNGLike
-from . import FigureResult, FigureSpec
+from rlbook import bandits, plot
+from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult, FigureSpec
 
 #: The exploration rates of Figure 2.2 (0 is the greedy method).
 FIGURE_2_2_EPSILONS = (0.0, 0.01, 0.1)

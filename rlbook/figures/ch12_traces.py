@@ -12,7 +12,7 @@ and drawn as a line leaving the axes.
 
 Examples
 --------
->>> from rlbook.figures import traces as chapter12
+>>> from rlbook.figures import ch12_traces as chapter12
 >>> result = chapter12.td_lambda_random_walk(rng=0, runs=4, episodes=2, alphas=(0.0, 0.5))
 >>> result.data["lam"].tolist()[:3], result.data["rms"].shape
 ([0.0, 0.4, 0.8], (8, 2))
@@ -26,11 +26,11 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from .. import td
-from .._validation import RNGLike
-from ..td_prediction import _visit  # the package's own trace rule, for the trace panel
-from . import FigureResult, FigureSpec
-from ._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
+from rlbook import td
+from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult, FigureSpec
+from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
+from rlbook.td.prediction import _visit  # the package's own trace rule, for the trace panel
 
 #: The lambdas of Figures 12.3, 12.6 and 12.8.
 FIGURE_12_LAMBDAS = (0.0, 0.4, 0.8, 0.9, 0.95, 0.975, 0.99, 1.0)

@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import check_count, check_rng
-from .mdp import FiniteMDP
+from rlbook._validation import check_count, check_rng
+from rlbook.mdp import FiniteMDP
 
 #: Episode cap used when a method is given ``max_steps=None``.
 DEFAULT_MAX_STEPS = 100_000

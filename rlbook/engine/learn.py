@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from . import policy as _policy
-from ._validation import (
+from rlbook import policy as _policy
+from rlbook._validation import (
     RNGLike,
     check_count,
     check_gamma,
@@ -24,7 +24,7 @@ from ._validation import (
     check_runs,
     check_step_size,
 )
-from .episodes import Episodes, Transition, simulator
+from rlbook.engine.episodes import Episodes, Transition, simulator
 
 #: An exploration rate: a number in [0, 1], or a schedule ``epsilon(episode) -> float``.
 Epsilon = float | Callable[[np.ndarray], np.ndarray]
@@ -63,7 +63,7 @@ def setup(
     Parameters
     ----------
     env : FiniteMDP, batched simulator or gymnasium.Env
-        What to learn on (see :func:`rlbook.episodes.simulator`).
+        What to learn on (see :func:`rlbook.engine.episodes.simulator`).
     episodes : int
         Episodes per run, >= 1.
     runs : int or None
@@ -79,7 +79,7 @@ def setup(
     -------
     Setup
     """
-    from ._validation import check_rng
+    from rlbook._validation import check_rng
 
     sim = simulator(env)
     count = check_runs(runs)

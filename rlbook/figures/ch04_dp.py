@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from .. import dp, envs, plot
-from .. import policy as pol
-from . import FigureResult, FigureSpec
+from rlbook import dp, envs, plot
+from rlbook import policy as pol
+from rlbook.figures import FigureResult, FigureSpec
 
 
 def gridworld_5x5(*, rng: object = None, tol: float = 1e-10) -> FigureResult:

@@ -19,7 +19,7 @@ same path; the figure records it through a thin wrapper of the simulator protoco
 
 Examples
 --------
->>> from rlbook.figures import control as chapter6
+>>> from rlbook.figures import ch06_control as chapter6
 >>> result = chapter6.maximization_bias(rng=0, runs=50, episodes=30)
 >>> result.data["percent_left"].shape
 (2, 30)
@@ -34,10 +34,10 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from .. import envs, plot, td
-from .._validation import RNGLike
-from ..mdp import FiniteMDP
-from . import FigureResult, FigureSpec
+from rlbook import envs, plot, td
+from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult, FigureSpec
+from rlbook.mdp import FiniteMDP
 
 #: Exploration rate and step size of Examples 6.5 and 6.6 and of Figure 6.3.
 EPSILON = 0.1

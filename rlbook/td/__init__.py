@@ -1,8 +1,8 @@
 """Temporal-difference learning (chapters 6, 7 and 12): prediction and control.
 
 One namespace for the TD methods of the course; each lives in a module of its own
-(:mod:`rlbook.td_prediction` and :mod:`rlbook.td_batch` for prediction,
-:mod:`rlbook.td_control`, :mod:`rlbook.td_multistep` and :mod:`rlbook.td_actor_critic` for
+(:mod:`rlbook.td.prediction` and :mod:`rlbook.td.batch` for prediction,
+:mod:`rlbook.td.control`, :mod:`rlbook.td.multistep` and :mod:`rlbook.td.actor_critic` for
 control), re-exported here one name per line.
 
 >>> import rlbook as rl
@@ -11,16 +11,16 @@ control), re-exported here one name per line.
 (4, 38, 4)
 """
 
-from .td_actor_critic import (
+from rlbook.td.actor_critic import (
     ActorCriticResult,
     actor_critic,
 )
-from .td_batch import (
+from rlbook.td.batch import (
     BATCH_METHODS,
     BatchPredictionResult,
     batch_prediction,
 )
-from .td_control import (
+from rlbook.td.control import (
     TRACES,
     DoubleQResult,
     double_q_learning,
@@ -28,11 +28,11 @@ from .td_control import (
     q_learning,
     sarsa,
 )
-from .td_multistep import (
+from rlbook.td.multistep import (
     n_step_sarsa,
     q_lambda,
 )
-from .td_prediction import (
+from rlbook.td.prediction import (
     lambda_return_prediction,
     n_step_prediction,
     prediction,

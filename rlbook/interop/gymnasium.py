@@ -10,7 +10,7 @@ import numpy as np
 import scipy.sparse as sp
 
 if TYPE_CHECKING:
-    from .mdp import FiniteMDP
+    from rlbook.mdp import FiniteMDP
 
 # Action names of gymnasium's toy-text environments, for printing and drawing arrows.
 GYM_ACTION_LABELS = {

@@ -1,22 +1,4 @@
-"""Monte Carlo methods (chapter 5): prediction, exploring starts, on-policy control, and
-off-policy prediction and control by importance sampling.
-
-Every method plays ``episodes`` episodes in each of ``runs`` independent runs in lockstep
-(:class:`rlbook.episodes.Episodes`) and learns from an episode once it is complete. Each
-run writes its steps into its row of padded buffers (:mod:`rlbook._mc_buffers`); on the tick
-where some runs' episodes end, one backward loop over t = T-1, ..., 0, vectorised over those
-runs, processes them as the book's boxes do::
-
-    G <- gamma G + R_{t+1}
-    (at a first visit of S_t)  N(S_t) <- N(S_t) + 1;  V(S_t) <- V(S_t) + [G - V(S_t)] / N(S_t)
-
-An episode cut at ``max_steps`` (a truncation, not a terminal state) has no return, so it
-is **not learned from**; it still counts in ``returns``, ``lengths`` and ``truncated``.
-
-Runs are independent samples of one experiment, so their sample averages pool exactly into
-the estimate from all their episodes (:meth:`MCPredictionResult.pooled`): 1000 runs of 500
-blackjack episodes are Figure 5.1's 500,000 episodes, at the cost of 500 episodes of one run.
-"""
+"""The chapter-5 methods; :mod:`rlbook.mc` re-exports them."""
 
 from __future__ import annotations
 
@@ -26,10 +8,11 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from ._learn import ControlResult, Epsilon, PredictionResult
-from ._mc_buffers import EpisodeBuffer, Finished, History, first_visits
-from ._mc_checks import (
+from rlbook._validation import RNGLike
+from rlbook.engine import learn as _learn
+from rlbook.engine.learn import ControlResult, Epsilon, PredictionResult
+from rlbook.mc._buffers import EpisodeBuffer, Finished, History, first_visits
+from rlbook.mc._checks import (
     HISTORY_LIMIT,
     behaviour_policy,
     check_alpha,
@@ -41,7 +24,6 @@ from ._mc_checks import (
     state_tables,
     target_actions,
 )
-from ._validation import RNGLike
 
 __all__ = [
     "HISTORY_LIMIT",
@@ -56,7 +38,7 @@ __all__ = [
 
 @dataclasses.dataclass(frozen=True, eq=False, repr=False)
 class MCPredictionResult(PredictionResult):
-    """A :class:`~rlbook._learn.PredictionResult` with the weight behind every estimate.
+    """A :class:`~rlbook.engine.learn.PredictionResult` with the weight behind every estimate.
 
     Attributes
     ----------

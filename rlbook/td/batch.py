@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from ._learn import PredictionResult, check_alpha
-from ._prediction import PredictionLoop, quiet
-from ._validation import RNGLike, check_count, check_positive, unknown_name
+from rlbook._validation import RNGLike, check_count, check_positive, unknown_name
+from rlbook.engine.learn import PredictionResult, check_alpha
+from rlbook.engine.prediction import PredictionLoop, quiet
 
 #: The methods of batch updating: constant-alpha Monte Carlo and TD(0).
 BATCH_METHODS = ("mc", "td")

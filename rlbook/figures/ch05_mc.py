@@ -18,7 +18,7 @@ dealer's card A, 2, ..., 10.
 
 Examples
 --------
->>> from rlbook.figures import mc as chapter5
+>>> from rlbook.figures import ch05_mc as chapter5
 >>> result = chapter5.blackjack_prediction(rng=0, episodes=(500, 1000), per_run=100)
 >>> result.data["values"].shape, result.data["episodes"].tolist()
 ((2, 2, 10, 10), [500, 1000])
@@ -34,11 +34,11 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .. import dp, envs, mc
-from .. import policy as pol
-from .._validation import RNGLike
-from ..mdp import FiniteMDP
-from . import FigureResult, FigureSpec
+from rlbook import dp, envs, mc
+from rlbook import policy as pol
+from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult, FigureSpec
+from rlbook.mdp import FiniteMDP
 
 #: The blackjack state of Figure 5.3: player sum 13 with a usable ace, dealer showing 2.
 FIGURE_5_3_STATE = (13, 2, True)

@@ -1,6 +1,6 @@
 """Multi-step TD control: n-step Sarsa (section 7.2) and Watkins's Q(lambda) (section 12.10).
 
-Like the one-step methods of :mod:`rlbook.td_control`, both play ``episodes`` episodes in
+Like the one-step methods of :mod:`rlbook.td.control`, both play ``episodes`` episodes in
 each of ``runs`` independent runs in lockstep, with one Q table per run, and a truncated
 episode (``max_steps``) bootstraps from its last state.
 
@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from ._learn import Behaviour, ControlResult, Epsilon, Table
-from ._traces import TracedTable, check_trace
-from ._validation import RNGLike, check_count, check_probability
-from .episodes import Transition
+from rlbook._validation import RNGLike, check_count, check_probability
+from rlbook.engine import learn as _learn
+from rlbook.engine.episodes import Transition
+from rlbook.engine.learn import Behaviour, ControlResult, Epsilon, Table
+from rlbook.engine.traces import TracedTable, check_trace
 
 __all__ = ["n_step_sarsa", "q_lambda"]
 
@@ -196,7 +196,7 @@ def q_lambda(
     in every episode. As in Q-learning, the next action is chosen after the update of Q; the
     cut is decided with that same Q. lam = 0 is Q-learning: with the same ``rng`` it gives
     :func:`rlbook.td.q_learning`'s Q exactly. (The traces are kept scaled, so a step costs a
-    few numbers per run: see :mod:`rlbook._traces`.)
+    few numbers per run: see :mod:`rlbook.engine.traces`.)
 
     Parameters
     ----------

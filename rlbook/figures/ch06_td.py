@@ -13,7 +13,7 @@ method. The single run of Example 6.2's left panel has a seed of its own.
 
 Examples
 --------
->>> from rlbook.figures import td as chapter6
+>>> from rlbook.figures import ch06_td as chapter6
 >>> result = chapter6.random_walk_td(rng=0, runs=5, episodes=20)
 >>> result.data["estimates"].shape, result.data["td_rms"].shape
 ((3, 5), (3, 21))
@@ -24,11 +24,11 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from .. import dp, envs, mc, plot, td
-from .. import policy as pol
-from .._validation import RNGLike
-from . import FigureResult, FigureSpec
-from ._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
+from rlbook import dp, envs, mc, plot, td
+from rlbook import policy as pol
+from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult, FigureSpec
+from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
 
 #: The episodes after which Example 6.2's left panel shows the TD(0) estimates.
 EXAMPLE_6_2_SNAPSHOTS = (0, 1, 10, 100)

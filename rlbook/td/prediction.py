@@ -2,7 +2,7 @@
 
 Every method evaluates a fixed policy pi, given as an (S, A) array of probabilities, by
 playing ``episodes`` episodes in each of ``runs`` independent runs, all in lockstep
-(:class:`rlbook.episodes.Episodes`), with one table of state values per run (``V[run, s]``).
+(:class:`rlbook.engine.episodes.Episodes`), with one table of state values per run (``V[run, s]``).
 The update rule of each method is the few lines inside its loop. Termination is the mask
 ``~t.terminated`` (V(terminal) = 0), never a branch; an episode cut at ``max_steps`` is
 truncated, not terminal, so its last target still bootstraps from V(S_T).
@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from ._learn import PredictionResult, check_alpha
-from ._prediction import PredictionLoop, apply_in_order, backward_sum, quiet
-from ._validation import RNGLike, check_count, check_probability, unknown_name
-from .td_control import TRACES
+from rlbook._validation import RNGLike, check_count, check_probability, unknown_name
+from rlbook.engine.learn import PredictionResult, check_alpha
+from rlbook.engine.prediction import PredictionLoop, apply_in_order, backward_sum, quiet
+from rlbook.td.control import TRACES
 
 
 def _visit(z: np.ndarray, run: np.ndarray, s: np.ndarray, trace: str, alpha: float) -> None:

@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 
-from .episodes import Transition
+from rlbook.engine.episodes import Transition
 
 
 @dataclasses.dataclass(frozen=True)

@@ -12,11 +12,11 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from ._learn import PredictionResult
-from ._validation import RNGLike
-from .mdp import FiniteMDP
-from .policy import check_policy
+from rlbook._validation import RNGLike
+from rlbook.engine import learn as _learn
+from rlbook.engine.learn import PredictionResult
+from rlbook.mdp import FiniteMDP
+from rlbook.policy import check_policy
 
 
 class PredictionLoop:
@@ -80,7 +80,7 @@ class PredictionLoop:
         Returns
         -------
         Transition
-            The step of every run (see :class:`rlbook.episodes.Transition`).
+            The step of every run (see :class:`rlbook.engine.episodes.Transition`).
         """
         return self.sim.step(_learn.policy_actions(self.policy, self.sim.s, self.setup.rng))
 

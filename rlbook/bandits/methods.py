@@ -1,41 +1,4 @@
-"""Multi-armed bandits: the k-armed testbed and the binary bandits (chapter 2).
-
-The problems are :class:`Bandit` objects from :mod:`rlbook.bandit_problems`, re-exported here:
-``make("testbed")`` is the 10-armed testbed of section 2.3, ``make("binary-a")`` and
-``make("binary-b")`` the binary tasks A and B of the first edition's section 2.4. Every
-method is a function
-``method(problem, *, steps, ..., runs=None, rng=None, progress=None) -> BanditResult``.
-
-Conventions
------------
-* ``runs=2000`` plays 2000 independent runs in lockstep, each with its own q*(a) (drawn at
-  t = 1) and its own learner; ``runs=None`` plays one and drops the leading axis of every array.
-* Randomness only through ``rng`` (None, an int seed or a Generator), normalised once and
-  shared by the problem and the learner: the same seed gives the same result, bit for bit.
-* Ties are broken uniformly at random, through the same ``rng``, wherever a method takes a
-  maximum (greedy actions, UCB, label counts). The choice changes the curves wherever the
-  actions are not interchangeable: with ties to the lowest index, every run of task B starts
-  on the worse action, and the supervised method locks onto it in about 77% of the runs
-  instead of 41% (1st ed., section 2.4). On the testbed the q*(a) are drawn
-  independently, so a fixed order gives the same curves in distribution, though not the same
-  runs (the greedy methods of Figures 2.2 and 2.3 then all try action 0 first).
-* ``optimal[r, t]`` says whether the action of step t was optimal for the q* in force at step
-  t (the q* of the non-stationary testbed move after every step, Exercise 2.5).
-* Nothing prints: ``progress(done_steps, total_steps)``, if given, is called about 100 times.
-
-The learners' (runs, k) arrays are stored action-major, as the problem's q* are (see
-:mod:`rlbook.bandit_problems`): a max over the actions is then a few fast array operations.
-
-Examples
---------
->>> import rlbook as rl
->>> result = rl.bandits.epsilon_greedy(rl.bandits.make("testbed"), steps=500, epsilon=0.1,
-...                                    runs=200, rng=0)
->>> result.rewards.shape, result.estimates.shape
-((200, 500), (200, 10))
->>> bool(result.optimal_fraction[-100:].mean() > 0.5)
-True
-"""
+"""The chapter-2 methods, each a ``select`` and a ``learn`` rule over one lockstep loop."""
 
 from __future__ import annotations
 
@@ -46,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from . import policy as _policy
-from ._validation import (
+from rlbook import policy as _policy
+from rlbook._validation import (
     RNGLike,
     check_count,
     check_interval,
@@ -57,7 +20,7 @@ from ._validation import (
     check_rng,
     check_runs,
 )
-from .bandit_problems import (
+from rlbook.bandits.problems import (
     PROBLEMS,
     Bandit,
     _table,

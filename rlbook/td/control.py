@@ -1,7 +1,7 @@
 """One-step TD control: Sarsa (and Sarsa(lambda)), Q-learning, Expected Sarsa, Double Q-learning.
 
 Sections 6.4-6.7 and 12.7. Every method plays ``episodes`` episodes in each of ``runs``
-independent runs, all in lockstep (:class:`rlbook.episodes.Episodes`), with one Q table per
+independent runs, all in lockstep (:class:`rlbook.engine.episodes.Episodes`), with one Q table per
 run (``Q[run, s, a]``). The update rule of each method is the few lines inside its loop;
 termination is the mask ``~t.terminated`` in the target, never a branch, and a truncated
 episode (``max_steps``) still bootstraps from its last state. Greedy ties are broken at
@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from ._learn import Behaviour, ControlResult, Epsilon, Table
-from ._traces import TRACES, TracedTable, check_trace
-from ._validation import RNGLike, check_probability
-from .episodes import Episodes
-from .policy import greedy_action
+from rlbook._validation import RNGLike, check_probability
+from rlbook.engine import learn as _learn
+from rlbook.engine.episodes import Episodes
+from rlbook.engine.learn import Behaviour, ControlResult, Epsilon, Table
+from rlbook.engine.traces import TRACES, TracedTable, check_trace
+from rlbook.policy import greedy_action
 
 __all__ = ["TRACES", "DoubleQResult", "double_q_learning", "expected_sarsa", "q_learning",
            "sarsa"]  # fmt: skip
@@ -54,7 +54,7 @@ def sarsa(
     (accumulating: + 1; replacing: = 1; dutch: (1 - alpha) z(S, A) + 1), and
     Q <- Q + alpha delta z for every pair. Traces start at 0 in every episode. (The traces
     are kept scaled, so that a step costs a few numbers per run however large S x A is:
-    see :mod:`rlbook._traces`.)
+    see :mod:`rlbook.engine.traces`.)
 
     Parameters
     ----------

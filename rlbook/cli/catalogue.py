@@ -14,7 +14,7 @@ from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
 
-from ._validation import unknown_name
+from rlbook._validation import unknown_name
 
 
 @dataclasses.dataclass(frozen=True)

@@ -33,8 +33,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._learn import Table
-from ._validation import unknown_name
+from rlbook._validation import unknown_name
+from rlbook.engine.learn import Table
 
 #: The kinds of eligibility trace (section 12.7; dutch: section 12.6).
 TRACES = ("accumulating", "replacing", "dutch")

@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from . import policy as _policy
-from ._validation import check_step_size
+from rlbook import policy as _policy
+from rlbook._validation import check_step_size
+from rlbook.engine import learn as _learn
 
 #: ``history=None`` records every state's estimate only while the record stays this small
 #: (runs x (episodes + 1) x S numbers, 80 MB).

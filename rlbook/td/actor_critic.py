@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from . import _learn
-from . import policy as _policy
-from ._learn import Table
-from ._validation import RNGLike
+from rlbook import policy as _policy
+from rlbook._validation import RNGLike
+from rlbook.engine import learn as _learn
+from rlbook.engine.learn import Table
 
 __all__ = ["ActorCriticResult", "actor_critic"]
 

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import (
+from rlbook._validation import (
     RNGLike,
     check_count,
     check_interval,

@@ -1,7 +1,7 @@
 """The ``rlbook`` command: list, solve, run and figures.
 
 ``rlbook run ALGO --env NAME`` and ``rlbook solve ALGO --env NAME`` take their options from
-the keyword-only parameters of the algorithm's function (see :mod:`rlbook.algorithms`), so a
+the keyword-only parameters of the algorithm's function (see :mod:`rlbook.cli.catalogue`), so a
 new algorithm gets a command line without any change here. Errors print one line on stderr
 and exit with status 2.
 """
@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__, algorithms, envs
-from ._validation import unknown_name
+from rlbook import __version__, envs
+from rlbook._validation import unknown_name
+from rlbook.cli import catalogue as algorithms
 
 #: Parameters the command line fills in itself rather than offering as options.
 FILLED_IN = {"env", "mdp", "policy", "target", "behavior", "rng", "V0", "history", "problem"}
@@ -213,7 +214,7 @@ def _describe(problems, name: str) -> str:
 
 
 def _cmd_list(args) -> int:
-    from . import bandits
+    from rlbook import bandits
 
     what = args.what or "all"
     if what in ("envs", "all"):
@@ -228,7 +229,7 @@ def _cmd_list(args) -> int:
         for algorithm in algorithms.ALGORITHMS:
             print(f"  {algorithm.name:24s} {algorithm.summary}")
     if what in ("figures", "all"):
-        from . import figures
+        from rlbook import figures
 
         print("Figures (rlbook figures NAME):")
         for name in figures.names():
@@ -298,8 +299,8 @@ def _call(algorithm: algorithms.Algorithm, options: argparse.Namespace, progress
 
 def _policies(which: str | None, mdp: Any) -> tuple:
     """The policies passed to a method that evaluates one (``Algorithm.policy``)."""
-    from . import dp
-    from . import policy as pol
+    from rlbook import dp
+    from rlbook import policy as pol
 
     if which is None:
         return ()
@@ -313,7 +314,7 @@ def _policies(which: str | None, mdp: Any) -> tuple:
 
 
 def _cmd_algorithm(args, kind: str | None) -> int:
-    from ._report import REPORTS, Run
+    from rlbook.cli.report import REPORTS, Run
 
     algorithm = algorithms.get(args.algorithm, kind)
     pre = _Parser(add_help=False)
@@ -332,7 +333,7 @@ def _cmd_algorithm(args, kind: str | None) -> int:
 
 
 def _cmd_figures(args) -> int:
-    from . import figures
+    from rlbook import figures
 
     known = figures.names()
     for name in args.names:

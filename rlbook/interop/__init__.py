@@ -1,0 +1,1 @@
+"""Conversions between rlbook and other libraries: :mod:`rlbook.interop.gymnasium`."""

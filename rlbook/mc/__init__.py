@@ -1,0 +1,40 @@
+"""Monte Carlo methods (chapter 5): prediction, exploring starts, on-policy control, and
+off-policy prediction and control by importance sampling.
+
+Every method plays ``episodes`` episodes in each of ``runs`` independent runs in lockstep
+(:class:`rlbook.engine.episodes.Episodes`) and learns from an episode once it is complete. Each
+run writes its steps into its row of padded buffers (:mod:`rlbook.mc._buffers`); on the tick
+where some runs' episodes end, one backward loop over t = T-1, ..., 0, vectorised over those
+runs, processes them as the book's boxes do::
+
+    G <- gamma G + R_{t+1}
+    (at a first visit of S_t)  N(S_t) <- N(S_t) + 1;  V(S_t) <- V(S_t) + [G - V(S_t)] / N(S_t)
+
+An episode cut at ``max_steps`` (a truncation, not a terminal state) has no return, so it
+is **not learned from**; it still counts in ``returns``, ``lengths`` and ``truncated``.
+
+Runs are independent samples of one experiment, so their sample averages pool exactly into
+the estimate from all their episodes (:meth:`MCPredictionResult.pooled`): 1000 runs of 500
+blackjack episodes are Figure 5.1's 500,000 episodes, at the cost of 500 episodes of one run.
+"""
+
+from __future__ import annotations
+
+from rlbook.mc.methods import (
+    MCPredictionResult,
+    exploring_starts,
+    off_policy_control,
+    off_policy_prediction,
+    on_policy_control,
+    prediction,
+)
+
+__all__ = [
+    "HISTORY_LIMIT",
+    "MCPredictionResult",
+    "exploring_starts",
+    "off_policy_control",
+    "off_policy_prediction",
+    "on_policy_control",
+    "prediction",
+]
