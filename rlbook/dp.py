@@ -41,6 +41,7 @@ from rlbook._validation import (
     unknown_name,
 )
 from rlbook.mdp import FiniteMDP
+from rlbook.results import DPResult
 
 __all__ = [
     "DPResult",
@@ -57,67 +58,6 @@ __all__ = [
 HISTORY_LIMIT = 10_000
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class DPResult:
-    """The outcome of a dynamic-programming solve.
-
-    Attributes
-    ----------
-    V : ndarray, shape (S,)
-        The state values; 0 at terminal states.
-    Q : ndarray, shape (S, A)
-        ``q_from_v(mdp, V)``, one backup of ``V``; ``-inf`` outside A(s).
-    iterations : int
-        Sweeps performed; for :func:`policy_iteration`, evaluation-improvement rounds.
-    converged : bool
-        Whether the stopping rule held before the ``max_sweeps`` (``max_iterations``) cap.
-    delta, deltas : float, ndarray of shape (iterations,)
-        The largest change max_s |v_{k+1}(s) - v_k(s)| of the last sweep, of every sweep.
-    history : tuple of ndarray
-        V before the first sweep, then after each sweep; empty when not recorded.
-    evaluated : ndarray, shape (S, A), or None
-        The policy whose values ``V`` are (policy evaluation, policy iteration).
-    policies, values : tuple of ndarray
-        Policy iteration only: pi_0, pi_1, ... and their values v_{pi_0}, v_{pi_1}, ...
-    method, gamma : str, float
-        The function that made the result and the discount it used.
-    atol : float
-        Action values this close to the best count as ties in :attr:`policy`.
-    seed : int or None
-        The int seed of a randomised solve (:func:`async_value_iteration`).
-    """
-
-    V: np.ndarray
-    Q: np.ndarray
-    iterations: int
-    converged: bool
-    delta: float
-    deltas: np.ndarray
-    history: tuple[np.ndarray, ...] = ()
-    evaluated: np.ndarray | None = None
-    policies: tuple[np.ndarray, ...] = ()
-    values: tuple[np.ndarray, ...] = ()
-    method: str = ""
-    gamma: float = 1.0
-    atol: float = 1e-9
-    seed: int | None = None
-
-    @property
-    def policy(self) -> np.ndarray:
-        """The greedy policy of ``Q`` over A(s), uniform over ties within ``atol``, (S, A).
-
-        For policy evaluation this is the greedy policy *of the evaluated values* (the right
-        column of the book's Figure 4.1), not the evaluated policy: see ``evaluated``.
-        """
-        return _policy.greedy(self.Q, np.isfinite(self.Q), atol=self.atol)
-
-    def __repr__(self) -> str:
-        state = "converged" if self.converged else "not converged"
-        return (
-            f"DPResult({self.method}: V {self.V.shape}, Q {self.Q.shape}, "
-            f"{self.iterations} iterations, {state}, delta={self.delta:.3g}, "
-            f"max|V|={np.abs(self.V).max():.6g})"
-        )
 
 
 # ---------------------------------------------------------------------- the Bellman operator

@@ -373,7 +373,7 @@ def test_results_are_read_only():
 
 def test_repr_shows_method_shapes_and_headline():
     text = repr(play("ucb", steps=100, runs=20, rng=0))
-    assert text.startswith("BanditResult(ucb on 'testbed': 20 runs x 100 steps")
+    assert text.startswith("BanditResult(ucb: testbed, 20 runs x 100 steps")
     assert "estimates (20, 10)" in text and "mean reward" in text and "% optimal" in text
     assert "1 run x 100 steps" in repr(play("ucb", steps=100, rng=0))
 

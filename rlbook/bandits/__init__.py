@@ -40,7 +40,6 @@ True
 from __future__ import annotations
 
 from rlbook.bandits.methods import (
-    BanditResult,
     epsilon_greedy,
     gradient_bandit,
     learning_automaton,
@@ -61,6 +60,7 @@ from rlbook.bandits.problems import (
     testbed,
     testbed_nonstationary,
 )
+from rlbook.results import BanditResult
 
 __all__ = [
     "PROBLEMS",

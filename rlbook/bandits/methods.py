@@ -34,6 +34,7 @@ from rlbook.bandits.problems import (
     testbed,
     testbed_nonstationary,
 )
+from rlbook.results import BanditResult
 
 __all__ = [
     "PROBLEMS",
@@ -60,72 +61,6 @@ Progress = Callable[[int, int], object]
 
 
 # ---------------------------------------------------------------------- the result
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class BanditResult:
-    """What a bandit method did, step by step and run by run (arrays are read-only).
-
-    With ``runs=None`` every array drops its leading runs axis.
-
-    Attributes
-    ----------
-    method, params : str, dict
-        The function that made the result ("epsilon_greedy", ...) and its hyperparameters.
-    rewards : ndarray of float, shape (runs, steps)
-        R_t of every step.
-    optimal : ndarray of bool, shape (runs, steps)
-        Whether A_t was optimal for the q* in force at step t.
-    estimates : ndarray, shape (runs, k)
-        The learner at the end: Q (value methods), H (gradient bandit), pi (learning
-        automaton) or the label counts (supervised method).
-    q_star : ndarray, shape (runs, k)
-        The true values q* at the end (after the last step's drift, if any).
-    seed : int or None
-        ``rng`` when it was an int seed.
-    actions : ndarray of int, shape (runs, steps)
-        A_t of every step.
-    problem : str
-        The name of the bandit.
-    """
-
-    method: str
-    params: dict
-    rewards: np.ndarray
-    optimal: np.ndarray
-    estimates: np.ndarray
-    q_star: np.ndarray
-    seed: int | None = None
-    actions: np.ndarray | None = None
-    problem: str = ""
-
-    @property
-    def average_reward(self) -> np.ndarray:
-        """The reward of each step averaged over the runs, shape (steps,)."""
-        return np.atleast_2d(self.rewards).mean(axis=0)
-
-    @property
-    def optimal_fraction(self) -> np.ndarray:
-        """The fraction of runs whose action was optimal, at each step, shape (steps,)."""
-        return np.atleast_2d(self.optimal).mean(axis=0)
-
-    @property
-    def runs(self) -> int | None:
-        """The number of runs; None for a result of ``runs=None``."""
-        return None if self.rewards.ndim == 1 else self.rewards.shape[0]
-
-    @property
-    def steps(self) -> int:
-        """The number of steps of each run."""
-        return self.rewards.shape[-1]
-
-    def __repr__(self) -> str:
-        last = max(1, self.steps // 10)
-        runs = "1 run" if self.runs is None else f"{self.runs} runs"
-        return (
-            f"BanditResult({self.method} on {self.problem!r}: {runs} x {self.steps} steps, "
-            f"estimates {self.estimates.shape}; last {last} steps: mean reward "
-            f"{self.average_reward[-last:].mean():.3g}, "
-            f"{100 * self.optimal_fraction[-last:].mean():.1f}% optimal)"
-        )
 
 
 # ---------------------------------------------------------------------- the lockstep run loop

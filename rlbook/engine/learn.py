@@ -25,6 +25,7 @@ from rlbook._validation import (
     check_step_size,
 )
 from rlbook.engine.episodes import Episodes, Transition, simulator
+from rlbook.results import ControlResult, PredictionResult
 
 #: An exploration rate: a number in [0, 1], or a schedule ``epsilon(episode) -> float``.
 Epsilon = float | Callable[[np.ndarray], np.ndarray]
@@ -309,53 +310,6 @@ def squeeze(value: Any, setup: Setup) -> Any:
     return value
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class ControlResult:
-    """What a control method learned, per run.
-
-    Attributes
-    ----------
-    method : str
-        The function's name.
-    params : dict
-        Its hyperparameters.
-    Q : ndarray, shape (runs, S, A) or (S, A)
-        The action values after the last episode.
-    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
-        The undiscounted sum of rewards and the number of steps of every episode.
-    truncated : ndarray of bool, same shape
-        Which episodes were cut at ``max_steps``.
-    allowed : ndarray of bool, shape (S, A)
-        A(s), for the greedy policy.
-    seed : int or None
-        The int seed of ``rng``, when one was given.
-    """
-
-    method: str
-    params: dict
-    Q: np.ndarray
-    returns: np.ndarray
-    lengths: np.ndarray
-    truncated: np.ndarray
-    allowed: np.ndarray
-    seed: int | None = None
-
-    @property
-    def V(self) -> np.ndarray:
-        """max_a Q(s, a) over A(s): shape (runs, S) or (S,)."""
-        return np.where(self.allowed, self.Q, -np.inf).max(axis=-1)
-
-    @property
-    def policy(self) -> np.ndarray:
-        """The greedy policy of Q, ties spread uniformly: shape (runs, S, A) or (S, A)."""
-        return _policy.greedy(self.Q, self.allowed)
-
-    def __repr__(self) -> str:
-        tail = max(1, self.returns.shape[-1] // 10)
-        mean = float(np.nanmean(self.returns[..., -tail:]))
-        name = type(self).__name__
-        return (f"{name}({self.method}: Q {self.Q.shape}, returns {self.returns.shape}, "
-                f"mean return over the last {tail} episodes {mean:.3g})")  # fmt: skip
 
 
 def control_result(method: str, params: dict, Q: np.ndarray, sim: Episodes, s: Setup):
@@ -385,58 +339,6 @@ def control_result(method: str, params: dict, Q: np.ndarray, sim: Episodes, s: S
     )  # fmt: skip
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class PredictionResult:
-    """What a prediction method estimated, per run.
-
-    Attributes
-    ----------
-    method : str
-        The function's name.
-    params : dict
-        Its hyperparameters.
-    V : ndarray, shape (runs, S) or (S,)
-        The state-value estimates after the last episode.
-    history : ndarray, shape (runs, episodes + 1, S) or (episodes + 1, S)
-        The estimates after every episode; index 0 is before any episode (for RMS-error
-        curves against the exact v_pi of :mod:`rlbook.dp`).
-    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
-        The undiscounted sum of rewards and the number of steps of every episode.
-    seed : int or None
-        The int seed of ``rng``, when one was given.
-    """
-
-    method: str
-    params: dict
-    V: np.ndarray
-    history: np.ndarray
-    returns: np.ndarray
-    lengths: np.ndarray
-    seed: int | None = None
-
-    def rms_error(self, v_true: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
-        """Root-mean-square error of ``history`` against ``v_true`` over ``states``.
-
-        Parameters
-        ----------
-        v_true : array, shape (S,)
-            The true values, e.g. ``rl.dp.exact_policy_evaluation(mdp, pi).V``.
-        states : array of int or bool, optional
-            The states to average over; the non-terminal ones are the usual choice.
-
-        Returns
-        -------
-        ndarray, shape (runs, episodes + 1) or (episodes + 1,)
-            The error after every episode, per run.
-        """
-        error = self.history - np.asarray(v_true, dtype=float)
-        if states is not None:
-            error = error[..., states]
-        return np.sqrt(np.mean(error**2, axis=-1))
-
-    def __repr__(self) -> str:
-        return (f"PredictionResult({self.method}: V {self.V.shape}, history "
-                f"{self.history.shape})")  # fmt: skip
 
 
 def prediction_result(method: str, params: dict, V: np.ndarray, history: np.ndarray,

@@ -14,9 +14,9 @@ import numpy as np
 
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
-from rlbook.engine.learn import PredictionResult
 from rlbook.mdp import FiniteMDP
 from rlbook.policy import check_policy
+from rlbook.results import PredictionResult
 
 
 class PredictionLoop:

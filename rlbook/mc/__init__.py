@@ -21,13 +21,13 @@ blackjack episodes are Figure 5.1's 500,000 episodes, at the cost of 500 episode
 from __future__ import annotations
 
 from rlbook.mc.methods import (
-    MCPredictionResult,
     exploring_starts,
     off_policy_control,
     off_policy_prediction,
     on_policy_control,
     prediction,
 )
+from rlbook.results import MCPredictionResult
 
 __all__ = [
     "HISTORY_LIMIT",

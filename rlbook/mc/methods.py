@@ -10,7 +10,7 @@ import numpy as np
 
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
-from rlbook.engine.learn import ControlResult, Epsilon, PredictionResult
+from rlbook.engine.learn import Epsilon
 from rlbook.mc._buffers import EpisodeBuffer, Finished, History, first_visits
 from rlbook.mc._checks import (
     HISTORY_LIMIT,
@@ -24,6 +24,7 @@ from rlbook.mc._checks import (
     state_tables,
     target_actions,
 )
+from rlbook.results import ControlResult, MCPredictionResult
 
 __all__ = [
     "HISTORY_LIMIT",
@@ -36,43 +37,6 @@ __all__ = [
 ]
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class MCPredictionResult(PredictionResult):
-    """A :class:`~rlbook.engine.learn.PredictionResult` with the weight behind every estimate.
-
-    Attributes
-    ----------
-    weights : ndarray, shape (runs, S) or (S,)
-        N(s), the number of returns averaged (sample averages and ordinary importance
-        sampling), or C(s), the sum of their importance weights (weighted importance
-        sampling).
-    truncated : ndarray of bool, shape (runs, episodes) or (episodes,)
-        Which episodes were cut at ``max_steps`` and so not learned from.
-    """
-
-    weights: np.ndarray | None = None
-    truncated: np.ndarray | None = None
-
-    def pooled(self) -> np.ndarray:
-        """The estimate from the episodes of all runs together: sum_r w_r V_r / sum_r w_r.
-
-        Runs are independent episodes of the same policies, so this is exactly the estimate
-        one run would make from all of them (states no run visited keep their initial value).
-        Defined for sample averages and importance sampling, not constant-alpha MC.
-
-        Returns
-        -------
-        ndarray, shape (S,)
-            The pooled state values.
-        """
-        if self.params.get("alpha") is not None:
-            alpha = self.params["alpha"]
-            raise ValueError(f"pooled() combines sample averages; this result used a constant "
-                             f"alpha={alpha:g}, whose estimates do not pool")  # fmt: skip
-        V, w = np.atleast_2d(self.V), np.atleast_2d(self.weights)
-        total = w.sum(axis=0)
-        mean = np.divide((w * V).sum(axis=0), total, out=V.mean(axis=0), where=total > 0)
-        return mean
 
 
 def _result(method: str, params: dict, V: np.ndarray, weights: np.ndarray, record: History,

@@ -11,18 +11,16 @@ control), re-exported here one name per line.
 (4, 38, 4)
 """
 
+from rlbook.results import ActorCriticResult, BatchPredictionResult, DoubleQResult
 from rlbook.td.actor_critic import (
-    ActorCriticResult,
     actor_critic,
 )
 from rlbook.td.batch import (
     BATCH_METHODS,
-    BatchPredictionResult,
     batch_prediction,
 )
 from rlbook.td.control import (
     TRACES,
-    DoubleQResult,
     double_q_learning,
     expected_sarsa,
     q_learning,

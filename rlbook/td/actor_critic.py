@@ -9,7 +9,6 @@ This function is re-exported by :mod:`rlbook.td`; use it as ``rl.td.actor_critic
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -18,54 +17,11 @@ from rlbook import policy as _policy
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
 from rlbook.engine.learn import Table
+from rlbook.results import ActorCriticResult
 
 __all__ = ["ActorCriticResult", "actor_critic"]
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class ActorCriticResult:
-    """What the actor and the critic learned, per run.
-
-    Attributes
-    ----------
-    method : str
-        The function's name.
-    params : dict
-        Its hyperparameters.
-    H : ndarray, shape (runs, S, A) or (S, A)
-        The actor's action preferences after the last episode.
-    V : ndarray, shape (runs, S) or (S,)
-        The critic's state values after the last episode.
-    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
-        The undiscounted sum of rewards and the number of steps of every episode.
-    truncated : ndarray of bool, same shape
-        Which episodes were cut at ``max_steps``.
-    allowed : ndarray of bool, shape (S, A)
-        A(s), the support of the policy.
-    seed : int or None
-        The int seed of ``rng``, when one was given.
-    """
-
-    method: str
-    params: dict
-    H: np.ndarray
-    V: np.ndarray
-    returns: np.ndarray
-    lengths: np.ndarray
-    truncated: np.ndarray
-    allowed: np.ndarray
-    seed: int | None = None
-
-    @property
-    def policy(self) -> np.ndarray:
-        """The actor's softmax policy pi(a | s) over A(s): shape (runs, S, A) or (S, A)."""
-        return _policy.softmax(self.H, 1.0, self.allowed)
-
-    def __repr__(self) -> str:
-        tail = max(1, self.returns.shape[-1] // 10)
-        mean = float(np.nanmean(self.returns[..., -tail:]))
-        return (f"ActorCriticResult({self.method}: H {self.H.shape}, V {self.V.shape}, mean "
-                f"return over the last {tail} episodes {mean:.3g})")  # fmt: skip
 
 
 def _softmax_rows(h: np.ndarray, mask: np.ndarray | None) -> np.ndarray:

@@ -18,31 +18,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from rlbook._validation import RNGLike, check_count, check_positive, unknown_name
-from rlbook.engine.learn import PredictionResult, check_alpha
+from rlbook.engine.learn import check_alpha
 from rlbook.engine.prediction import PredictionLoop, quiet
+from rlbook.results import BatchPredictionResult
 
 #: The methods of batch updating: constant-alpha Monte Carlo and TD(0).
 BATCH_METHODS = ("mc", "td")
 
 
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class BatchPredictionResult(PredictionResult):
-    """What batch updating estimated, with the convergence of its sweeps as data.
-
-    Attributes
-    ----------
-    sweeps : ndarray of int, shape (runs, episodes) or (episodes,)
-        The number of sweeps over the batch made after each episode.
-    converged : ndarray of bool, same shape
-        Whether those sweeps met the ``tol`` rule before the ``max_sweeps`` cap.
-    """
-
-    sweeps: np.ndarray = dataclasses.field(kw_only=True)
-    converged: np.ndarray = dataclasses.field(kw_only=True)
-
-    def __repr__(self) -> str:
-        return (f"BatchPredictionResult({self.method}: V {self.V.shape}, history "
-                f"{self.history.shape}, converged {self.converged.mean():.0%})")  # fmt: skip
 
 
 def batch_prediction(

@@ -12,7 +12,6 @@ These functions are re-exported by :mod:`rlbook.td`; use them as ``rl.td.sarsa``
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -20,9 +19,10 @@ import numpy as np
 from rlbook._validation import RNGLike, check_probability
 from rlbook.engine import learn as _learn
 from rlbook.engine.episodes import Episodes
-from rlbook.engine.learn import Behaviour, ControlResult, Epsilon, Table
+from rlbook.engine.learn import Behaviour, Epsilon, Table
 from rlbook.engine.traces import TRACES, TracedTable, check_trace
 from rlbook.policy import greedy_action
+from rlbook.results import ControlResult, DoubleQResult
 
 __all__ = ["TRACES", "DoubleQResult", "double_q_learning", "expected_sarsa", "q_learning",
            "sarsa"]  # fmt: skip
@@ -263,19 +263,6 @@ def expected_sarsa(
 
 
 # ---------------------------------------------------------------------- Double Q-learning
-@dataclasses.dataclass(frozen=True, eq=False, repr=False)
-class DoubleQResult(ControlResult):
-    """What Double Q-learning learned: ``Q`` = (Q1 + Q2) / 2, and the two tables.
-
-    Attributes
-    ----------
-    Q1, Q2 : ndarray, shape (runs, S, A) or (S, A)
-        The two independent estimates; each picks the maximising action of the other's
-        target.
-    """
-
-    Q1: np.ndarray | None = None
-    Q2: np.ndarray | None = None
 
 
 def double_q_learning(

@@ -16,8 +16,9 @@ import numpy as np
 from rlbook._validation import RNGLike, check_count, check_probability
 from rlbook.engine import learn as _learn
 from rlbook.engine.episodes import Transition
-from rlbook.engine.learn import Behaviour, ControlResult, Epsilon, Table
+from rlbook.engine.learn import Behaviour, Epsilon, Table
 from rlbook.engine.traces import TracedTable, check_trace
+from rlbook.results import ControlResult
 
 __all__ = ["n_step_sarsa", "q_lambda"]
 

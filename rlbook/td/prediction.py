@@ -28,8 +28,9 @@ from typing import Any
 import numpy as np
 
 from rlbook._validation import RNGLike, check_count, check_probability, unknown_name
-from rlbook.engine.learn import PredictionResult, check_alpha
+from rlbook.engine.learn import check_alpha
 from rlbook.engine.prediction import PredictionLoop, apply_in_order, backward_sum, quiet
+from rlbook.results import PredictionResult
 from rlbook.td.control import TRACES
 
 

@@ -1,0 +1,465 @@
+"""Every result type of rlbook: frozen dataclasses with read-only arrays.
+
+What an algorithm returns is one of these. They share three rules (:class:`Result`):
+
+- **Frozen.** Fields cannot be rebound, and every array field (and every array in a tuple
+  field) is a read-only view, so ``result.Q[0, 0] = 1`` raises instead of silently changing
+  a shared table. Nothing is copied: the view keeps the method's own array.
+- **One repr style**: ``Name(method: shapes, headline number)``.
+- **One seed rule**: ``seed`` is the int seed the call was given as ``rng``, else None
+  (:func:`rlbook._validation.seed_of`), so a result says how to draw it again.
+
+With ``runs=None`` arrays have no leading runs axis; with ``runs=R`` they have one.
+
+>>> import rlbook as rl
+>>> result = rl.td.q_learning(rl.envs.make("cliff-walking"), episodes=20, runs=3, rng=7)
+>>> result.seed, result.Q.flags.writeable
+(7, False)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from rlbook import policy as _policy
+from rlbook._arrays import readonly
+
+__all__ = [
+    "ActorCriticResult",
+    "BanditResult",
+    "BatchPredictionResult",
+    "ControlResult",
+    "DPResult",
+    "DoubleQResult",
+    "MCPredictionResult",
+    "PredictionResult",
+    "Result",
+]
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class Result:
+    """The base of every result: read-only arrays, one repr style, the seed it was drawn from.
+
+    Subclasses are frozen dataclasses with a ``method`` field (the function's name) and
+    describe themselves in :meth:`summary`.
+    """
+
+    def __post_init__(self) -> None:
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, np.ndarray):
+                object.__setattr__(self, field.name, readonly(value))
+            elif isinstance(value, tuple) and any(isinstance(v, np.ndarray) for v in value):
+                frozen = tuple(readonly(v) if isinstance(v, np.ndarray) else v for v in value)
+                object.__setattr__(self, field.name, frozen)
+
+    def summary(self) -> str:
+        """The part of the repr after the method's name: shapes and a headline number.
+
+        Returns
+        -------
+        str
+            E.g. ``"Q (38, 4), returns (500,), mean return over the last 50 episodes -25.1"``.
+        """
+        return ""
+
+    def __repr__(self) -> str:
+        method = getattr(self, "method", "")
+        return f"{type(self).__name__}({method}: {self.summary()})"
+
+
+def _tail_mean(returns: np.ndarray) -> str:
+    tail = max(1, returns.shape[-1] // 10)
+    with np.errstate(all="ignore"):
+        mean = float(np.nanmean(returns[..., -tail:])) if returns.size else float("nan")
+    return f"mean return over the last {tail} episodes {mean:.3g}"
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class DPResult(Result):
+    """The outcome of a dynamic-programming solve.
+
+    Attributes
+    ----------
+    V : ndarray, shape (S,)
+        The state values; 0 at terminal states.
+    Q : ndarray, shape (S, A)
+        ``q_from_v(mdp, V)``, one backup of ``V``; ``-inf`` outside A(s).
+    iterations : int
+        Sweeps performed; for :func:`policy_iteration`, evaluation-improvement rounds.
+    converged : bool
+        Whether the stopping rule held before the ``max_sweeps`` (``max_iterations``) cap.
+    delta, deltas : float, ndarray of shape (iterations,)
+        The largest change max_s |v_{k+1}(s) - v_k(s)| of the last sweep, of every sweep.
+    history : tuple of ndarray
+        V before the first sweep, then after each sweep; empty when not recorded.
+    evaluated : ndarray, shape (S, A), or None
+        The policy whose values ``V`` are (policy evaluation, policy iteration).
+    policies, values : tuple of ndarray
+        Policy iteration only: pi_0, pi_1, ... and their values v_{pi_0}, v_{pi_1}, ...
+    method, gamma : str, float
+        The function that made the result and the discount it used.
+    atol : float
+        Action values this close to the best count as ties in :attr:`policy`.
+    seed : int or None
+        The int seed of a randomised solve (:func:`async_value_iteration`).
+    """
+
+    V: np.ndarray
+    Q: np.ndarray
+    iterations: int
+    converged: bool
+    delta: float
+    deltas: np.ndarray
+    history: tuple[np.ndarray, ...] = ()
+    evaluated: np.ndarray | None = None
+    policies: tuple[np.ndarray, ...] = ()
+    values: tuple[np.ndarray, ...] = ()
+    method: str = ""
+    gamma: float = 1.0
+    atol: float = 1e-9
+    seed: int | None = None
+
+    @property
+    def policy(self) -> np.ndarray:
+        """The greedy policy of ``Q`` over A(s), uniform over ties within ``atol``, (S, A).
+
+        For policy evaluation this is the greedy policy *of the evaluated values* (the right
+        column of the book's Figure 4.1), not the evaluated policy: see ``evaluated``.
+        """
+        return _policy.greedy(self.Q, np.isfinite(self.Q), atol=self.atol)
+
+    def summary(self) -> str:
+        """Shapes, iterations, convergence and the largest value.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        state = "converged" if self.converged else "not converged"
+        return (
+            f"V {self.V.shape}, Q {self.Q.shape}, {self.iterations} iterations, {state}, "
+            f"delta={self.delta:.3g}, max|V|={np.abs(self.V).max():.6g}"
+        )
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class BanditResult(Result):
+    """What a bandit method did, step by step and run by run (arrays are read-only).
+
+    With ``runs=None`` every array drops its leading runs axis.
+
+    Attributes
+    ----------
+    method, params : str, dict
+        The function that made the result ("epsilon_greedy", ...) and its hyperparameters.
+    rewards : ndarray of float, shape (runs, steps)
+        R_t of every step.
+    optimal : ndarray of bool, shape (runs, steps)
+        Whether A_t was optimal for the q* in force at step t.
+    estimates : ndarray, shape (runs, k)
+        The learner at the end: Q (value methods), H (gradient bandit), pi (learning
+        automaton) or the label counts (supervised method).
+    q_star : ndarray, shape (runs, k)
+        The true values q* at the end (after the last step's drift, if any).
+    seed : int or None
+        ``rng`` when it was an int seed.
+    actions : ndarray of int, shape (runs, steps)
+        A_t of every step.
+    problem : str
+        The name of the bandit.
+    """
+
+    method: str
+    params: dict
+    rewards: np.ndarray
+    optimal: np.ndarray
+    estimates: np.ndarray
+    q_star: np.ndarray
+    seed: int | None = None
+    actions: np.ndarray | None = None
+    problem: str = ""
+
+    @property
+    def average_reward(self) -> np.ndarray:
+        """The reward of each step averaged over the runs, shape (steps,)."""
+        return np.atleast_2d(self.rewards).mean(axis=0)
+
+    @property
+    def optimal_fraction(self) -> np.ndarray:
+        """The fraction of runs whose action was optimal, at each step, shape (steps,)."""
+        return np.atleast_2d(self.optimal).mean(axis=0)
+
+    @property
+    def runs(self) -> int | None:
+        """The number of runs; None for a result of ``runs=None``."""
+        return None if self.rewards.ndim == 1 else self.rewards.shape[0]
+
+    @property
+    def steps(self) -> int:
+        """The number of steps of each run."""
+        return self.rewards.shape[-1]
+
+    def summary(self) -> str:
+        """The problem, the sizes and the last tenth's reward and optimal fraction.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        last = max(1, self.steps // 10)
+        runs = "1 run" if self.runs is None else f"{self.runs} runs"
+        return (
+            f"{self.problem}, {runs} x {self.steps} steps, estimates "
+            f"{self.estimates.shape}; last {last} steps: mean reward "
+            f"{self.average_reward[-last:].mean():.3g}, "
+            f"{100 * self.optimal_fraction[-last:].mean():.1f}% optimal"
+        )
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class ControlResult(Result):
+    """What a control method learned, per run.
+
+    Attributes
+    ----------
+    method : str
+        The function's name.
+    params : dict
+        Its hyperparameters.
+    Q : ndarray, shape (runs, S, A) or (S, A)
+        The action values after the last episode.
+    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
+        The undiscounted sum of rewards and the number of steps of every episode.
+    truncated : ndarray of bool, same shape
+        Which episodes were cut at ``max_steps``.
+    allowed : ndarray of bool, shape (S, A)
+        A(s), for the greedy policy.
+    seed : int or None
+        The int seed of ``rng``, when one was given.
+    """
+
+    method: str
+    params: dict
+    Q: np.ndarray
+    returns: np.ndarray
+    lengths: np.ndarray
+    truncated: np.ndarray
+    allowed: np.ndarray
+    seed: int | None = None
+
+    @property
+    def V(self) -> np.ndarray:
+        """max_a Q(s, a) over A(s): shape (runs, S) or (S,)."""
+        return np.where(self.allowed, self.Q, -np.inf).max(axis=-1)
+
+    @property
+    def policy(self) -> np.ndarray:
+        """The greedy policy of Q, ties spread uniformly: shape (runs, S, A) or (S, A)."""
+        return _policy.greedy(self.Q, self.allowed)
+
+    def summary(self) -> str:
+        """The table's shape and the mean return of the last tenth of the episodes.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        return f"Q {self.Q.shape}, returns {self.returns.shape}, {_tail_mean(self.returns)}"
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class PredictionResult(Result):
+    """What a prediction method estimated, per run.
+
+    Attributes
+    ----------
+    method : str
+        The function's name.
+    params : dict
+        Its hyperparameters.
+    V : ndarray, shape (runs, S) or (S,)
+        The state-value estimates after the last episode.
+    history : ndarray, shape (runs, episodes + 1, S) or (episodes + 1, S)
+        The estimates after every episode; index 0 is before any episode (for RMS-error
+        curves against the exact v_pi of :mod:`rlbook.dp`).
+    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
+        The undiscounted sum of rewards and the number of steps of every episode.
+    seed : int or None
+        The int seed of ``rng``, when one was given.
+    """
+
+    method: str
+    params: dict
+    V: np.ndarray
+    history: np.ndarray
+    returns: np.ndarray
+    lengths: np.ndarray
+    seed: int | None = None
+
+    def rms_error(self, v_true: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
+        """Root-mean-square error of ``history`` against ``v_true`` over ``states``.
+
+        Parameters
+        ----------
+        v_true : array, shape (S,)
+            The true values, e.g. ``rl.dp.exact_policy_evaluation(mdp, pi).V``.
+        states : array of int or bool, optional
+            The states to average over; the non-terminal ones are the usual choice.
+
+        Returns
+        -------
+        ndarray, shape (runs, episodes + 1) or (episodes + 1,)
+            The error after every episode, per run.
+        """
+        error = self.history - np.asarray(v_true, dtype=float)
+        if states is not None:
+            error = error[..., states]
+        return np.sqrt(np.mean(error**2, axis=-1))
+
+    def summary(self) -> str:
+        """The shapes of the estimates and their history.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        return f"V {self.V.shape}, history {self.history.shape}"
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class MCPredictionResult(PredictionResult):
+    """A :class:`~rlbook.engine.learn.PredictionResult` with the weight behind every estimate.
+
+    Attributes
+    ----------
+    weights : ndarray, shape (runs, S) or (S,)
+        N(s), the number of returns averaged (sample averages and ordinary importance
+        sampling), or C(s), the sum of their importance weights (weighted importance
+        sampling).
+    truncated : ndarray of bool, shape (runs, episodes) or (episodes,)
+        Which episodes were cut at ``max_steps`` and so not learned from.
+    """
+
+    weights: np.ndarray | None = None
+    truncated: np.ndarray | None = None
+
+    def pooled(self) -> np.ndarray:
+        """The estimate from the episodes of all runs together: sum_r w_r V_r / sum_r w_r.
+
+        Runs are independent episodes of the same policies, so this is exactly the estimate
+        one run would make from all of them (states no run visited keep their initial value).
+        Defined for sample averages and importance sampling, not constant-alpha MC.
+
+        Returns
+        -------
+        ndarray, shape (S,)
+            The pooled state values.
+        """
+        if self.params.get("alpha") is not None:
+            alpha = self.params["alpha"]
+            raise ValueError(f"pooled() combines sample averages; this result used a constant "
+                             f"alpha={alpha:g}, whose estimates do not pool")  # fmt: skip
+        V, w = np.atleast_2d(self.V), np.atleast_2d(self.weights)
+        total = w.sum(axis=0)
+        mean = np.divide((w * V).sum(axis=0), total, out=V.mean(axis=0), where=total > 0)
+        return mean
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class BatchPredictionResult(PredictionResult):
+    """What batch updating estimated, with the convergence of its sweeps as data.
+
+    Attributes
+    ----------
+    sweeps : ndarray of int, shape (runs, episodes) or (episodes,)
+        The number of sweeps over the batch made after each episode.
+    converged : ndarray of bool, same shape
+        Whether those sweeps met the ``tol`` rule before the ``max_sweeps`` cap.
+    """
+
+    sweeps: np.ndarray = dataclasses.field(kw_only=True)
+    converged: np.ndarray = dataclasses.field(kw_only=True)
+
+    def summary(self) -> str:
+        """The shapes, and the fraction of sweeps that converged.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        shapes = super().summary()
+        return f"{shapes}, converged {self.converged.mean():.0%}"
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class DoubleQResult(ControlResult):
+    """What Double Q-learning learned: ``Q`` = (Q1 + Q2) / 2, and the two tables.
+
+    Attributes
+    ----------
+    Q1, Q2 : ndarray, shape (runs, S, A) or (S, A)
+        The two independent estimates; each picks the maximising action of the other's
+        target.
+    """
+
+    Q1: np.ndarray | None = None
+    Q2: np.ndarray | None = None
+
+
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class ActorCriticResult(Result):
+    """What the actor and the critic learned, per run.
+
+    Attributes
+    ----------
+    method : str
+        The function's name.
+    params : dict
+        Its hyperparameters.
+    H : ndarray, shape (runs, S, A) or (S, A)
+        The actor's action preferences after the last episode.
+    V : ndarray, shape (runs, S) or (S,)
+        The critic's state values after the last episode.
+    returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
+        The undiscounted sum of rewards and the number of steps of every episode.
+    truncated : ndarray of bool, same shape
+        Which episodes were cut at ``max_steps``.
+    allowed : ndarray of bool, shape (S, A)
+        A(s), the support of the policy.
+    seed : int or None
+        The int seed of ``rng``, when one was given.
+    """
+
+    method: str
+    params: dict
+    H: np.ndarray
+    V: np.ndarray
+    returns: np.ndarray
+    lengths: np.ndarray
+    truncated: np.ndarray
+    allowed: np.ndarray
+    seed: int | None = None
+
+    @property
+    def policy(self) -> np.ndarray:
+        """The actor's softmax policy pi(a | s) over A(s): shape (runs, S, A) or (S, A)."""
+        return _policy.softmax(self.H, 1.0, self.allowed)
+
+    def summary(self) -> str:
+        """The shapes of the actor and critic, and the recent mean return.
+
+        Returns
+        -------
+        str
+            The repr's description.
+        """
+        return f"H {self.H.shape}, V {self.V.shape}, {_tail_mean(self.returns)}"
