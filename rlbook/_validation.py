@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-RNGLike = None | int | np.random.Generator | np.random.SeedSequence
+from rlbook._typing import RNGLike
 
 
 def check_rng(rng: RNGLike) -> np.random.Generator:
@@ -25,6 +25,8 @@ def check_rng(rng: RNGLike) -> np.random.Generator:
     """
     if isinstance(rng, np.random.Generator):
         return rng
+    if isinstance(rng, (bool, np.bool_)):
+        raise TypeError(f"rng: expected None, an int seed or a numpy.random.Generator, got {rng}")
     if rng is None or isinstance(rng, (numbers.Integral, np.random.SeedSequence)):
         if isinstance(rng, numbers.Integral) and int(rng) < 0:
             raise ValueError(f"rng: a seed must be a non-negative integer, got {rng}")
@@ -32,6 +34,26 @@ def check_rng(rng: RNGLike) -> np.random.Generator:
     raise TypeError(
         f"rng: expected None, an int seed or a numpy.random.Generator, got {type(rng).__name__}"
     )
+
+
+def seed_of(rng: RNGLike) -> int | None:
+    """The int seed that ``rng`` is, or None (a Generator, a SeedSequence or no seed).
+
+    The one rule by which every result records how it was drawn (its ``seed`` field).
+
+    Parameters
+    ----------
+    rng : None, int, SeedSequence or Generator
+        What the caller passed as ``rng`` (already accepted by :func:`check_rng`).
+
+    Returns
+    -------
+    int or None
+        ``int(rng)`` for an int seed, else None.
+    """
+    if isinstance(rng, numbers.Integral) and not isinstance(rng, (bool, np.bool_)):
+        return int(rng)
+    return None
 
 
 def did_you_mean(name: str, choices: Iterable[str]) -> str:

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from rlbook._typing import Step
 from rlbook._validation import (
     PROB_TOL,
     RNGLike,
@@ -632,9 +633,7 @@ class FiniteMDP:
         probability (each episode's restart draws from these)."""
         return np.cumsum(self.initial), int(np.flatnonzero(self.initial > 0)[-1])
 
-    def step(
-        self, s: np.ndarray | int, a: np.ndarray | int, rng: RNGLike = None
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def step(self, s: np.ndarray | int, a: np.ndarray | int, rng: RNGLike = None) -> Step:
         """Sample one step for arrays of states and actions (one numpy call for a batch).
 
         A terminal state steps to itself with zero reward.
@@ -650,9 +649,9 @@ class FiniteMDP:
 
         Returns
         -------
-        (ndarray, ndarray, ndarray)
-            ``(s_next, r, terminated)``, each of the broadcast shape of ``s`` and ``a``;
-            ``terminated`` is ``terminal[s_next]``.
+        Step
+            ``(next_state, reward, terminated)``, each of the broadcast shape of ``s`` and
+            ``a``; ``terminated`` is ``terminal[next_state]``.
         """
         s = np.asarray(s)
         a = np.asarray(a)
@@ -672,9 +671,7 @@ class FiniteMDP:
             )
         return self._outcomes(s * self.n_actions + a, check_rng(rng))
 
-    def _outcomes(
-        self, idx: np.ndarray, rng: np.random.Generator
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _outcomes(self, idx: np.ndarray, rng: np.random.Generator) -> Step:
         """Sample the outcomes of the pairs ``idx = s * A + a``, checked by the caller.
 
         The simulator of :meth:`step` without its checks, for loops that choose only allowed
@@ -691,7 +688,7 @@ class FiniteMDP:
         r = self.reward[k]
         if self.reward_std is not None:
             r = r + self.reward_std[k] * rng.standard_normal(idx.shape)
-        return s_next, r, self.terminal[s_next]
+        return Step(s_next, r, self.terminal[s_next])
 
     # ------------------------------------------------------------------ comparison, repr
     def __eq__(self, other: object) -> bool:

@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook.engine.episodes import Episodes, GymBatch, simulator
+from rlbook._typing import ContinuousSimulator, DiscreteSimulator, Step
+from rlbook.engine.episodes import Episodes, simulator
+from rlbook.interop.gymnasium import GymBox, GymDiscrete
 
 
 def play(env, policy_fn, *, episodes, runs, max_steps=None, seed=0):
@@ -89,7 +91,7 @@ def test_same_seed_same_episodes_bit_for_bit():
 def test_gymnasium_copies_play_like_the_finite_mdp():
     env = gym.make("FrozenLake-v1", is_slippery=False)
     batch = simulator(env)
-    assert isinstance(batch, GymBatch) and batch.n_states == 16
+    assert isinstance(batch, GymDiscrete) and batch.n_states == 16
     right, down = 2, 1  # FrozenLake's action order: left, down, right, up
 
     def path(s):  # right, right, down, down, down, right reaches the goal avoiding holes
@@ -110,9 +112,55 @@ def test_gymnasium_time_limit_ends_episodes_as_truncations():
     assert np.all(sim.lengths == 5) and sim.truncated.all()
 
 
+class Drift:
+    """A toy continuous-state simulator: x' = x + 0.1 a - 0.05 + noise, ends at x >= 1."""
+
+    n_actions = 2
+    low, high = np.array([-np.inf]), np.array([1.0])
+
+    def reset(self, rng=None, size=None):
+        rng = np.random.default_rng(rng)
+        return rng.uniform(0.0, 0.5, size=(size or 1, 1))
+
+    def step(self, s, a, rng=None):
+        rng = np.random.default_rng(rng)
+        x = s + (0.1 * np.asarray(a) - 0.05)[:, None] + 0.01 * rng.standard_normal(s.shape)
+        terminated = x[:, 0] >= 1.0
+        return Step(x, np.full(len(x), -1.0), terminated)
+
+
+def test_a_continuous_state_simulator_runs_through_the_same_loop():
+    env = Drift()
+    assert isinstance(env, ContinuousSimulator) and not isinstance(env, DiscreteSimulator)
+    assert simulator(env) is env
+    forward = 1  # always +0.05 per step: from x0 in [0, 0.5), 10 to 20 steps to x >= 1
+    sim, _ = play(env, lambda s: np.full(len(s), forward), episodes=4, runs=6)
+    assert sim.s.shape == (6, 1)
+    assert np.all((sim.lengths >= 10) & (sim.lengths <= 21)) and not sim.truncated.any()
+    np.testing.assert_array_equal(sim.returns, -sim.lengths)
+    backward = 0  # never reaches the end: every episode is cut at max_steps
+    sim, _ = play(env, lambda s: np.full(len(s), backward), episodes=2, runs=3, max_steps=30)
+    assert np.all(sim.lengths == 30) and sim.truncated.all()
+
+
+def test_gymnasium_box_observations_are_a_continuous_simulator():
+    batch = simulator(gym.make("CartPole-v1"))
+    assert isinstance(batch, GymBox) and isinstance(batch, ContinuousSimulator)
+    assert batch.low.shape == (4,) and batch.n_actions == 2
+    rng = np.random.default_rng(0)
+    sim, _ = play(batch, lambda s: rng.integers(2, size=len(s)), episodes=3, runs=4)
+    assert sim.s.shape == (4, 4)
+    assert np.all(sim.lengths >= 8) and np.all(sim.returns == sim.lengths)  # +1 per step
+
+
+def test_tabular_methods_refuse_continuous_states_in_one_line():
+    with pytest.raises(TypeError, match="integer states"):
+        rl.td.sarsa(gym.make("CartPole-v1"), episodes=2)
+
+
 def test_simulator_rejects_what_it_cannot_learn_on():
-    with pytest.raises(TypeError, match="Discrete"):
-        simulator(gym.make("CartPole-v1"))
+    with pytest.raises(TypeError, match="Discrete actions"):
+        simulator(gym.make("Pendulum-v1"))
     with pytest.raises(TypeError, match="cannot learn on"):
         simulator(object())
     with pytest.raises(ValueError, match="episodes"):

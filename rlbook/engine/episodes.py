@@ -6,10 +6,12 @@ simulator per time step, and lets each run finish an episode and start its next 
 tick, while the others carry on (DESIGN.md). The cost of ``E`` episodes is then the longest
 run's total number of steps, not the sum over episodes of the longest episode.
 
-The simulator is anything with the batched protocol of :class:`rlbook.FiniteMDP`:
-``reset(rng, size) -> states`` and ``step(s, a, rng) -> (s_next, r, terminated)``, plus
-``n_states``, ``n_actions`` and ``allowed``. :func:`simulator` also adapts a gymnasium
-environment with Discrete spaces (:class:`GymBatch`).
+The simulator is anything with one of the batched protocols of :mod:`rlbook._typing`:
+``reset(rng, size) -> states`` and ``step(s, a, rng) -> Step(next_state, reward,
+terminated)``, with integer states (a :class:`~rlbook._typing.DiscreteSimulator` such as
+:class:`rlbook.FiniteMDP`) or (runs, d) float states (a
+:class:`~rlbook._typing.ContinuousSimulator`). :func:`simulator` also adapts a gymnasium
+environment (copies of it, :func:`rlbook.interop.gymnasium.gym_batch`).
 
 A learning loop reads like the boxed pseudocode::
 
@@ -29,13 +31,22 @@ bootstrap from its last state, and the truncation is recorded in ``Episodes.trun
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
-from rlbook._validation import check_count, check_rng
+from rlbook._arrays import readonly
+from rlbook._typing import (
+    ContinuousSimulator,
+    DiscreteSimulator,
+    Simulator,
+    StatefulSimulator,
+    Step,
+)
+from rlbook._validation import check_count
+from rlbook.interop.gymnasium import gym_batch
 from rlbook.mdp import FiniteMDP
 
 #: Episode cap used when a method is given ``max_steps=None``.
@@ -79,7 +90,7 @@ class Episodes:
 
     Parameters
     ----------
-    env : FiniteMDP or batched simulator
+    env : Simulator
         The environment (see :func:`simulator`).
     episodes : int
         How many episodes each run plays.
@@ -106,7 +117,13 @@ class Episodes:
     """
 
     def __init__(
-        self, env: Any, *, episodes: int, runs: int, max_steps: int | None, rng: np.random.Generator
+        self,
+        env: Simulator,
+        *,
+        episodes: int,
+        runs: int,
+        max_steps: int | None,
+        rng: np.random.Generator,
     ):
         self.env = env
         self.episodes = check_count("episodes", episodes)
@@ -124,11 +141,12 @@ class Episodes:
         self.lengths = np.zeros((self.runs, self.episodes), dtype=np.int64)
         self.truncated = np.zeros((self.runs, self.episodes), dtype=bool)
         self.steps = 0
-        self._active = _frozen(np.ones(self.runs, dtype=bool))
-        self._none = _frozen(np.zeros(self.runs, dtype=bool))  # ``done`` of a tick where none ends
+        self._active = readonly(np.ones(self.runs, dtype=bool))
+        self._none = readonly(np.zeros(self.runs, dtype=bool))  # ``done`` of a tick where none ends
         self._running = True
         # A FiniteMDP is sampled directly, after one cheap check of the whole batch.
         self._allowed = env.allowed.ravel() if isinstance(env, FiniteMDP) else None
+        self._stateful = isinstance(env, StatefulSimulator)
 
     @property
     def active(self) -> np.ndarray:
@@ -154,13 +172,13 @@ class Episodes:
             The step of every run; afterwards ``self.s`` holds the states to act from next.
         """
         s, a = self.s, np.asarray(a)
-        out = self._simulate(s, a)
-        s_next, r, terminated = out[0], np.asarray(out[1], dtype=float), np.asarray(out[2])
+        s_next, r, terminated = self._simulate(s, a)
+        r, terminated = np.asarray(r, dtype=float), np.asarray(terminated)
         t, active, episode = self.t, self._active, self.episode
         self._G += r  # the sums of runs that are no longer active are never recorded
         truncated = t >= self.max_steps - 1
-        if len(out) > 3:
-            truncated |= np.asarray(out[3])
+        if self._stateful:
+            truncated |= self.env.truncated  # a gymnasium time limit
         truncated &= ~terminated
         ended = terminated | truncated
         self.steps += 1
@@ -176,7 +194,7 @@ class Episodes:
             self.lengths.reshape(-1)[cell] = self.t[runs]
             self.truncated.reshape(-1)[cell] = truncated[runs]
             self.episode = episode + done
-            self._active = _frozen(self.episode < self.episodes)
+            self._active = readonly(self.episode < self.episodes)
             self._running = bool(self._active.any())
         # Every ended episode restarts, so no simulator idles in a terminal state.
         runs = ended.nonzero()[0]
@@ -185,7 +203,7 @@ class Episodes:
         self.s = _restart(self.env, s_next, ended, runs, self.rng)
         return Transition(s, a, r, s_next, terminated, done, active, episode, t)
 
-    def _simulate(self, s: np.ndarray, a: np.ndarray) -> tuple:
+    def _simulate(self, s: np.ndarray, a: np.ndarray) -> Step:
         """``env.step(s, a, rng)``; a FiniteMDP's batch is checked at once, then sampled."""
         if self._allowed is None or a.dtype.kind not in "iu" or a.shape != s.shape:
             return self.env.step(s, a, self.rng)
@@ -197,137 +215,37 @@ class Episodes:
         return self.env._outcomes(idx, self.rng)
 
 
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
-
-
-def _restart(env: Any, s_next: np.ndarray, done: np.ndarray, runs: np.ndarray,
-             rng: np.random.Generator) -> np.ndarray:  # fmt: skip
+def _restart(
+    env: Simulator, s_next: np.ndarray, done: np.ndarray, runs: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
     """``s_next`` with the runs in ``done`` (their indices: ``runs``) at fresh start states."""
-    if hasattr(env, "reset_runs"):  # a stateful simulator (gymnasium copies)
+    if isinstance(env, StatefulSimulator):  # copies of a gymnasium environment
         return env.reset_runs(s_next, done, rng)
     s = np.array(s_next, copy=True)
     s[runs] = env.reset(rng, size=runs.size)
     return s
 
 
-class GymBatch:
-    """Independent copies of a gymnasium environment with Discrete spaces, as a simulator.
-
-    Each run steps its own deep copy of ``env``; the copies are seeded from the ``rng`` of
-    the first ``reset``, so a seeded learning run is reproducible. Stepping is a Python loop
-    over the copies (gymnasium environments are scalar), which is why rlbook's own
-    environments, and ``FiniteMDP.from_gymnasium(env)``, are much faster.
+def simulator(env: Any) -> Simulator:
+    """The batched simulator of ``env``: ``env`` itself, or copies of a gymnasium environment.
 
     Parameters
     ----------
-    env : gymnasium.Env
-        An environment with ``Discrete`` observation and action spaces.
-    """
-
-    def __init__(self, env: Any):
-        import gymnasium as gym
-
-        spaces = (env.observation_space, env.action_space)
-        if not all(isinstance(space, gym.spaces.Discrete) for space in spaces):
-            raise TypeError(
-                f"a gymnasium environment needs Discrete observation and action spaces to be "
-                f"learned by a tabular method, got {spaces[0]} and {spaces[1]}"
-            )
-        self.template = env
-        self.n_states = int(env.observation_space.n)
-        self.n_actions = int(env.action_space.n)
-        self.allowed = np.ones((self.n_states, self.n_actions), bool)
-        self.copies: list = []
-        self.name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
-
-    def reset(self, rng: Any = None, size: int | None = None) -> np.ndarray:
-        """Make ``size`` fresh copies, seeded from ``rng``, and return their first states.
-
-        Parameters
-        ----------
-        rng : None, int or numpy.random.Generator
-            Seeds the copies.
-        size : int, optional
-            How many copies (one if None).
-
-        Returns
-        -------
-        ndarray of int
-            The start state of every copy.
-        """
-        rng = check_rng(rng)
-        n = 1 if size is None else int(size)
-        self.copies = [copy.deepcopy(self.template) for _ in range(n)]
-        seeds = rng.integers(2**31, size=n)
-        pairs = zip(self.copies, seeds, strict=True)
-        states = [env.reset(seed=int(seed))[0] for env, seed in pairs]
-        return np.asarray(states, dtype=np.int64) if size is not None else np.int64(states[0])
-
-    def reset_runs(self, s_next: np.ndarray, done: np.ndarray, rng: Any) -> np.ndarray:
-        """Reset the copies of the runs in ``done``; the others keep ``s_next``.
-
-        Parameters
-        ----------
-        s_next : ndarray of int, shape (runs,)
-            The states the copies reached.
-        done : ndarray of bool, shape (runs,)
-            Which copies start a new episode.
-        rng : numpy.random.Generator
-            Unused: a copy's own generator, seeded at :meth:`reset`, draws its start state.
-
-        Returns
-        -------
-        ndarray of int
-            The states to act from next.
-        """
-        s = np.array(s_next, copy=True)
-        for i in np.flatnonzero(done):
-            s[i] = self.copies[i].reset()[0]
-        return s
-
-    def step(self, s: np.ndarray, a: np.ndarray, rng: Any = None) -> tuple:
-        """Step every copy with its action; returns ``(s_next, r, terminated, truncated)``.
-
-        Parameters
-        ----------
-        s : ndarray of int, shape (runs,)
-            The copies' current states (they are kept by the copies themselves).
-        a : ndarray of int, shape (runs,)
-            One action per copy.
-        rng : object
-            Unused: each copy draws from its own generator.
-
-        Returns
-        -------
-        tuple of ndarray
-            Next states, rewards, terminated and truncated flags, each of shape (runs,).
-        """
-        results = [env.step(int(action)) for env, action in zip(self.copies, a, strict=True)]
-        s_next, r, terminated, truncated, _ = zip(*results, strict=True)
-        return (np.asarray(s_next, dtype=np.int64), np.asarray(r, dtype=float),
-                np.asarray(terminated, dtype=bool), np.asarray(truncated, dtype=bool))  # fmt: skip
-
-
-def simulator(env: Any) -> Any:
-    """The batched simulator of ``env``: a FiniteMDP itself, or a :class:`GymBatch`.
-
-    Parameters
-    ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        What to learn on. A gymnasium environment must have Discrete spaces.
+    env : FiniteMDP, DiscreteSimulator, ContinuousSimulator or gymnasium.Env
+        What to learn on (see :mod:`rlbook._typing`). A gymnasium environment needs Discrete
+        actions, and Discrete or Box observations.
 
     Returns
     -------
-    object
-        Something with ``reset``, ``step``, ``n_states``, ``n_actions`` and ``allowed``.
+    Simulator
+        A :class:`~rlbook._typing.DiscreteSimulator` or
+        :class:`~rlbook._typing.ContinuousSimulator`.
     """
-    if all(hasattr(env, name) for name in ("reset", "step", "n_states", "n_actions", "allowed")):
+    if isinstance(env, (DiscreteSimulator, ContinuousSimulator)):
         return env
-    if hasattr(env, "observation_space") and hasattr(env, "action_space"):
-        return GymBatch(env)
+    if isinstance(env, gym.Env):
+        return gym_batch(env)
     raise TypeError(
-        f"cannot learn on {type(env).__name__}: expected a FiniteMDP, a batched simulator or a "
-        f"gymnasium environment with Discrete spaces"
+        f"cannot learn on {type(env).__name__}: expected a FiniteMDP, a batched simulator "
+        f"(rlbook._typing.DiscreteSimulator or ContinuousSimulator) or a gymnasium environment"
     )

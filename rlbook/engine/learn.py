@@ -9,13 +9,13 @@ the runs axis when ``runs=None``.
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from rlbook import policy as _policy
+from rlbook._typing import DiscreteSimulator
 from rlbook._validation import (
     RNGLike,
     check_count,
@@ -23,8 +23,10 @@ from rlbook._validation import (
     check_probability,
     check_runs,
     check_step_size,
+    seed_of,
 )
 from rlbook.engine.episodes import Episodes, Transition, simulator
+from rlbook.mdp import FiniteMDP
 from rlbook.results import ControlResult, PredictionResult
 
 #: An exploration rate: a number in [0, 1], or a schedule ``epsilon(episode) -> float``.
@@ -35,7 +37,7 @@ Epsilon = float | Callable[[np.ndarray], np.ndarray]
 class Setup:
     """The checked common keywords of one call of a learning method."""
 
-    env: Any
+    env: DiscreteSimulator
     runs: int
     squeeze: bool
     gamma: float
@@ -83,10 +85,15 @@ def setup(
     from rlbook._validation import check_rng
 
     sim = simulator(env)
+    if not isinstance(sim, DiscreteSimulator):
+        raise TypeError(
+            f"a tabular method needs integer states (a FiniteMDP or a Discrete observation "
+            f"space); {type(env).__name__} has continuous states"
+        )
     count = check_runs(runs)
     if gamma is None:
-        gamma = getattr(sim, "gamma", 1.0)
-    seed = int(rng) if isinstance(rng, numbers.Integral) else None
+        gamma = sim.gamma if isinstance(sim, FiniteMDP) else 1.0
+    seed = seed_of(rng)
     return Setup(
         env=sim, runs=1 if count is None else count, squeeze=count is None,
         gamma=check_gamma(gamma), rng=check_rng(rng), seed=seed,

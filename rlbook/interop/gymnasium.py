@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import abc
+import copy
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 import scipy.sparse as sp
+
+from rlbook._typing import Step
+from rlbook._validation import check_rng
 
 if TYPE_CHECKING:
     from rlbook.mdp import FiniteMDP
@@ -201,3 +206,171 @@ class FiniteMDPEnv(gym.Env):
         if self.render_mode == "ansi":
             return f"state {self.mdp.state_labels[self.s]!r}\n"
         return None
+
+
+# ---------------------------------------------------------------------- batches of copies
+class _GymCopies(abc.ABC):
+    """Independent copies of a gymnasium environment, stepped as one batched simulator.
+
+    Each run steps its own deep copy of ``env``; the copies are seeded from the ``rng`` of the
+    first ``reset``, so a seeded learning run is reproducible. Stepping is a Python loop over
+    the copies (gymnasium environments are scalar): the one per-run loop of the package, which
+    is why rlbook's own environments, and ``FiniteMDP.from_gymnasium(env)``, are much faster.
+    A copy that its own time limit cuts short is reported in ``truncated``.
+    """
+
+    def __init__(self, env: gym.Env):
+        if not isinstance(env.action_space, gym.spaces.Discrete):
+            raise TypeError(
+                f"rlbook learns with Discrete actions; this environment's action space is "
+                f"{env.action_space}"
+            )
+        self.template = env
+        self.n_actions = int(env.action_space.n)
+        self.copies: list[gym.Env] = []
+        self.truncated = np.zeros(0, dtype=bool)
+        self.name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
+
+    @abc.abstractmethod
+    def _states(self, observations: Sequence[Any]) -> np.ndarray:
+        """The copies' observations as one array of states (each flavour says how)."""
+
+    def reset(self, rng: Any = None, size: int | None = None) -> np.ndarray:
+        """Make ``size`` fresh copies, seeded from ``rng``, and return their first states.
+
+        Parameters
+        ----------
+        rng : None, int or numpy.random.Generator
+            Seeds the copies.
+        size : int, optional
+            How many copies (one if None).
+
+        Returns
+        -------
+        ndarray
+            The start state of every copy (the first one alone when ``size`` is None).
+        """
+        rng = check_rng(rng)
+        n = 1 if size is None else int(size)
+        self.copies = [copy.deepcopy(self.template) for _ in range(n)]
+        self.truncated = np.zeros(n, dtype=bool)
+        seeds = rng.integers(2**31, size=n)
+        pairs = zip(self.copies, seeds, strict=True)
+        states = self._states([env.reset(seed=int(seed))[0] for env, seed in pairs])
+        return states if size is not None else states[0]
+
+    def reset_runs(self, next_state: np.ndarray, done: np.ndarray, rng: Any) -> np.ndarray:
+        """Reset the copies of the runs in ``done``; the others keep ``next_state``.
+
+        Parameters
+        ----------
+        next_state : ndarray, shape (runs,) or (runs, d)
+            The states the copies reached.
+        done : ndarray of bool, shape (runs,)
+            Which copies start a new episode.
+        rng : numpy.random.Generator
+            Unused: a copy's own generator, seeded at :meth:`reset`, draws its start state.
+
+        Returns
+        -------
+        ndarray
+            The states to act from next.
+        """
+        s = np.array(next_state, copy=True)
+        runs = np.flatnonzero(done)
+        if runs.size:
+            s[runs] = self._states([self.copies[i].reset()[0] for i in runs])
+        return s
+
+    def step(self, s: np.ndarray, a: np.ndarray, rng: Any = None) -> Step:
+        """Step every copy with its action.
+
+        Parameters
+        ----------
+        s : ndarray, shape (runs,) or (runs, d)
+            The copies' current states (they are kept by the copies themselves).
+        a : ndarray of int, shape (runs,)
+            One action per copy.
+        rng : object
+            Unused: each copy draws from its own generator.
+
+        Returns
+        -------
+        Step
+            Next states, rewards and terminated flags; ``self.truncated`` holds the copies
+            that their own time limit cut short.
+        """
+        results = [env.step(int(action)) for env, action in zip(self.copies, a, strict=True)]
+        s_next, r, terminated, truncated, _ = zip(*results, strict=True)
+        self.truncated = np.asarray(truncated, dtype=bool)
+        return Step(
+            self._states(s_next), np.asarray(r, dtype=float), np.asarray(terminated, dtype=bool)
+        )
+
+
+class GymDiscrete(_GymCopies):
+    """Copies of a gymnasium environment with Discrete observations: a DiscreteSimulator.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        An environment with ``Discrete`` observation and action spaces.
+    """
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        self.n_states = int(env.observation_space.n)  # type: ignore[attr-defined]
+        self.allowed = np.ones((self.n_states, self.n_actions), bool)
+        self.state_labels = tuple(range(self.n_states))
+        self.action_labels = tuple(range(self.n_actions))
+
+    def _states(self, observations: Sequence[Any]) -> np.ndarray:
+        return np.asarray(observations, dtype=np.int64)
+
+
+class GymBox(_GymCopies):
+    """Copies of a gymnasium environment with Box observations: a ContinuousSimulator.
+
+    States are (runs, d) float arrays, ``low`` and ``high`` the observation bounds.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        An environment with a one-dimensional ``Box`` observation space and Discrete actions.
+    """
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        space = env.observation_space
+        if not isinstance(space, gym.spaces.Box) or len(space.shape) != 1:
+            raise TypeError(f"a Box observation space must be one-dimensional, got {space}")
+        self.low = np.asarray(space.low, dtype=float)
+        self.high = np.asarray(space.high, dtype=float)
+
+    def _states(self, observations: Sequence[Any]) -> np.ndarray:
+        return np.asarray(observations, dtype=float).reshape(len(observations), -1)
+
+
+def gym_batch(env: gym.Env) -> GymDiscrete | GymBox:
+    """Independent copies of a gymnasium environment as a batched simulator.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        An environment with Discrete actions and Discrete or Box observations.
+
+    Returns
+    -------
+    GymDiscrete or GymBox
+        A :class:`~rlbook._typing.DiscreteSimulator` for Discrete observations, a
+        :class:`~rlbook._typing.ContinuousSimulator` for Box ones.
+    """
+    space = env.observation_space
+    if isinstance(space, gym.spaces.Discrete):
+        return GymDiscrete(env)
+    if isinstance(space, gym.spaces.Box):
+        return GymBox(env)
+    raise TypeError(
+        f"rlbook learns on Discrete or Box observations; this environment's observation "
+        f"space is {space}"
+    )
