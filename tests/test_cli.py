@@ -98,6 +98,13 @@ def test_bad_input_is_one_line_on_stderr_and_status_2(capsys, argv, fragment):
     assert fragment in one_error_line(err)
 
 
+@pytest.mark.parametrize("argv", [["list", "bogus"], ["figures", "bogus"], ["run", "bogus"]])
+def test_only_close_names_are_suggested(capsys, argv):
+    status, _, err = run(capsys, *argv)
+    assert status == 2
+    assert "did you mean" not in one_error_line(err)  # 'bogus' is not close to 'figures'
+
+
 def test_figures_command_writes_png_and_gallery(capsys, tmp_path):
     status, out, err = run(
         capsys, "figures", "dp-gridworld-policy-evaluation", "--quick", "--out", str(tmp_path)

@@ -24,13 +24,12 @@ ValueError: unknown bandit problem 'testbd' (did you mean 'testbed'?); choose fr
 from __future__ import annotations
 
 import dataclasses
-import inspect
-import types
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from rlbook._registry import Registry
 from rlbook._validation import (
     RNGLike,
     check_count,
@@ -39,7 +38,6 @@ from rlbook._validation import (
     check_real,
     check_rng,
     check_runs,
-    did_you_mean,
     unknown_name,
 )
 
@@ -302,14 +300,17 @@ def binary_b() -> Bandit:
     return dataclasses.replace(binary((0.8, 0.9)), name="binary-b")
 
 
-#: name -> builder of every named problem; the builder's keywords are the problem's options.
-PROBLEMS = types.MappingProxyType({
-    "testbed": testbed,
-    "testbed-nonstationary": testbed_nonstationary,
-    "binary-a": binary_a,
-    "binary-b": binary_b,
-    "binary": binary,
-})  # fmt: skip
+#: Every named problem; the entries are the builders, whose keywords are the options.
+PROBLEMS: Registry[Callable[..., Bandit]] = Registry(
+    "bandit problem",
+    (
+        ("testbed", testbed),
+        ("testbed-nonstationary", testbed_nonstationary),
+        ("binary-a", binary_a),
+        ("binary-b", binary_b),
+        ("binary", binary),
+    ),
+)
 
 
 def names() -> list[str]:
@@ -318,9 +319,9 @@ def names() -> list[str]:
     Returns
     -------
     list of str
-        The keys of ``PROBLEMS``.
+        The names in ``PROBLEMS``.
     """
-    return list(PROBLEMS)
+    return PROBLEMS.names()
 
 
 def builder(name: str) -> Callable[..., Bandit]:
@@ -336,9 +337,7 @@ def builder(name: str) -> Callable[..., Bandit]:
     callable
         The builder in ``PROBLEMS``, e.g. :func:`testbed`.
     """
-    if name not in PROBLEMS:
-        raise unknown_name("bandit problem", name, PROBLEMS)
-    return PROBLEMS[name]
+    return PROBLEMS.get(name)
 
 
 def describe(name: str) -> str:
@@ -354,7 +353,7 @@ def describe(name: str) -> str:
     str
         One line citing the book's section.
     """
-    return inspect.getdoc(builder(name)).splitlines()[0]
+    return PROBLEMS.describe(name)
 
 
 def make(name: str, **options: Any) -> Bandit:
@@ -372,12 +371,5 @@ def make(name: str, **options: Any) -> Bandit:
     Bandit
         The problem; a ValueError with a "did you mean" for an unknown name or option.
     """
-    build = builder(name)
-    allowed = inspect.signature(build).parameters
-    for key in options:
-        if key not in allowed:
-            raise ValueError(
-                f"bandit problem {name!r} has no option {key!r}{did_you_mean(key, allowed)}; "
-                f"its options are {', '.join(allowed) or 'none'}"
-            )
-    return build(**options)
+    problem: Bandit = PROBLEMS.make(name, **options)
+    return problem

@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import inspect
 from collections.abc import Callable, Mapping
-from types import ModuleType
 from typing import Any
 
-from rlbook._validation import unknown_name
+from rlbook._registry import Registry, first_line
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +45,7 @@ class Algorithm:
     policy: str | None = None
     defaults: Mapping[str, Any] = dataclasses.field(default_factory=dict)
 
-    def load(self) -> Callable:
+    def load(self) -> Callable[..., Any]:
         """The implementing function.
 
         Returns
@@ -58,19 +56,24 @@ class Algorithm:
         return getattr(importlib.import_module(f"rlbook.{self.module}"), self.function)
 
     @property
-    def problems(self) -> ModuleType:
-        """The module whose ``make(name, **options)`` builds this kind's problems."""
-        return importlib.import_module(PROBLEMS[self.kind])
+    def problems(self) -> Registry[Any]:
+        """The registry whose ``make(name, **options)`` builds this kind's problems."""
+        module, registry = PROBLEMS[self.kind]
+        problems: Registry[Any] = getattr(importlib.import_module(module), registry)
+        return problems
 
     @property
     def summary(self) -> str:
         """The first line of the function's docstring."""
-        doc = inspect.getdoc(self.load()) or ""
-        return doc.splitlines()[0] if doc else self.name
+        return first_line(self.load(), self.name)
 
 
-#: Where each kind of algorithm finds its problems (``--env NAME``).
-PROBLEMS = {"dp": "rlbook.envs", "learning": "rlbook.envs", "bandit": "rlbook.bandits"}
+#: Where each kind of algorithm finds its problems (``--env NAME``): module, registry.
+PROBLEMS = {
+    "dp": ("rlbook.envs", "ENVIRONMENTS"),
+    "learning": ("rlbook.envs", "ENVIRONMENTS"),
+    "bandit": ("rlbook.bandits", "PROBLEMS"),
+}
 
 #: The book's sizes for a bandit experiment (Figure 2.2).
 _BANDIT_SIZE = {"steps": 1000, "runs": 2000, "env": "testbed"}
@@ -79,7 +82,7 @@ _BINARY_SIZE = {"steps": 500, "runs": 2000, "env": "binary-a"}
 _LEARNING_SIZE = {"runs": 10}
 _PREDICTION = {"runs": 10, "episodes": 100, "env": "random-walk", "alpha": 0.1}
 
-ALGORITHMS = (
+_ALGORITHMS = (
     Algorithm("policy-evaluation", "dp", "policy_evaluation", "dp", policy="uniform"),
     Algorithm("exact-policy-evaluation", "dp", "exact_policy_evaluation", "dp", policy="uniform"),
     Algorithm("policy-iteration", "dp", "policy_iteration", "dp"),
@@ -125,20 +128,31 @@ ALGORITHMS = (
 )  # fmt: skip
 
 
+#: Every algorithm by its command-line name, in the order of the course.
+ALGORITHMS: Registry[Algorithm] = Registry(
+    "algorithm", ((a.name, a) for a in _ALGORITHMS), builder=Algorithm.load
+)
+
+
+def _of_kind(kind: str | None) -> Registry[Algorithm]:
+    return ALGORITHMS if kind is None else ALGORITHMS.select(lambda a: a.kind == kind)
+
+
 def names(kind: str | None = None) -> list[str]:
     """Names of the algorithms (of one ``kind`` if given).
 
     Parameters
     ----------
     kind : str, optional
-        Only the algorithms of this kind (``"dp"`` or ``"learning"``); all by default.
+        Only the algorithms of this kind (``"dp"``, ``"bandit"`` or ``"learning"``); all by
+        default.
 
     Returns
     -------
     list of str
         Command-line names, in the order of ``ALGORITHMS``.
     """
-    return [a.name for a in ALGORITHMS if kind is None or a.kind == kind]
+    return _of_kind(kind).names()
 
 
 def get(name: str, kind: str | None = None) -> Algorithm:
@@ -149,14 +163,12 @@ def get(name: str, kind: str | None = None) -> Algorithm:
     name : str
         A command-line name, one of :func:`names`.
     kind : str, optional
-        Accept only an algorithm of this kind (``"dp"`` or ``"learning"``); any by default.
+        Accept only an algorithm of this kind (``"dp"``, ``"bandit"`` or ``"learning"``);
+        any by default.
 
     Returns
     -------
     Algorithm
         The catalogue entry.
     """
-    for algorithm in ALGORITHMS:
-        if algorithm.name == name and (kind is None or algorithm.kind == kind):
-            return algorithm
-    raise unknown_name("algorithm", name, names(kind))
+    return _of_kind(kind).get(name)

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from rlbook import __version__, envs
-from rlbook._validation import unknown_name
+from rlbook._registry import unknown
 from rlbook.cli import catalogue as algorithms
 
 #: Parameters the command line fills in itself rather than offering as options.
@@ -37,7 +37,7 @@ class _Parser(argparse.ArgumentParser):
         match = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if match:
             choices = [c.strip(" '") for c in match.group(2).split(",")]
-            raise unknown_name("choice", match.group(1), choices)
+            raise unknown("choice", match.group(1), choices)
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
@@ -206,35 +206,28 @@ class _Progress:
 
 
 # ---------------------------------------------------------------------- commands
-def _describe(problems, name: str) -> str:
-    """The first docstring line of the builder of problem ``name``."""
-    builder = getattr(problems, "builder", None)
-    doc = inspect.getdoc(builder(name)) if builder else None
-    return doc.splitlines()[0] if doc else name
-
-
-def _cmd_list(args) -> int:
+def _cmd_list(args: argparse.Namespace) -> int:
     from rlbook import bandits
 
     what = args.what or "all"
     if what in ("envs", "all"):
         print("Environments (rlbook solve ALGO --env NAME):")
         for name in envs.names():
-            print(f"  {name:24s} {_describe(envs, name)}")
+            print(f"  {name:24s} {envs.describe(name)}")
         print("Bandit problems (rlbook run METHOD --env NAME):")
         for name in bandits.names():
-            print(f"  {name:24s} {_describe(bandits, name)}")
+            print(f"  {name:24s} {bandits.describe(name)}")
     if what in ("algorithms", "all"):
         print("Algorithms (rlbook run ALGO --env NAME):")
-        for algorithm in algorithms.ALGORITHMS:
-            print(f"  {algorithm.name:24s} {algorithm.summary}")
+        for name, algorithm in algorithms.ALGORITHMS.items():
+            print(f"  {name:24s} {algorithm.summary}")
     if what in ("figures", "all"):
         from rlbook import figures
 
         print("Figures (rlbook figures NAME):")
-        for name in figures.names():
-            spec = figures.spec(name)
-            print(f"  {name:32s} {spec.title} ({spec.section})")
+        declared = figures.registry()
+        for name in declared:
+            print(f"  {name:32s} {declared.describe(name)}")
     return 0
 
 
@@ -263,11 +256,9 @@ def _algorithm_parser(
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
     parser.add_argument("--plot", metavar="PATH", help="save a picture of the results")
     if env is not None:
-        builder = getattr(algorithm.problems, "builder", None)
-        if builder is not None:
-            group = parser.add_argument_group(f"options of {env}")
-            add_signature_options(group, builder(env), prefix=ENV_PREFIX,
-                                  skip={*taken, "seed", "json", "plot", "env"})  # fmt: skip
+        group = parser.add_argument_group(f"options of {env}")
+        add_signature_options(group, algorithm.problems.function(env), prefix=ENV_PREFIX,
+                              skip={*taken, "seed", "json", "plot", "env"})  # fmt: skip
     return parser
 
 
@@ -320,8 +311,8 @@ def _cmd_algorithm(args, kind: str | None) -> int:
     pre = _Parser(add_help=False)
     pre.add_argument("--env", default=algorithm.defaults.get("env"))
     env = pre.parse_known_args(args.options)[0].env
-    if env is not None and env not in algorithm.problems.names():
-        raise unknown_name("environment", env, algorithm.problems.names())
+    if env is not None:
+        algorithm.problems.get(env)  # an unknown name is a ValueError with "did you mean"
     options = _algorithm_parser(args.command, algorithm, env).parse_args(args.options)
     progress = _Progress(algorithm.name, enabled=sys.stderr.isatty())
     problem, result, kwargs, policies = _call(algorithm, options, progress)
@@ -335,11 +326,10 @@ def _cmd_algorithm(args, kind: str | None) -> int:
 def _cmd_figures(args) -> int:
     from rlbook import figures
 
-    known = figures.names()
+    declared = figures.registry()
     for name in args.names:
-        if name not in known:
-            raise unknown_name("figure", name, known)
-    chosen = args.names or known
+        declared.get(name)  # an unknown name is a ValueError with "did you mean"
+    chosen = args.names or declared.names()
     for i, name in enumerate(chosen, 1):
         print(f"[{i}/{len(chosen)}] {name} ...", file=sys.stderr, flush=True)
         record = figures.save(name, args.out, quick=args.quick)

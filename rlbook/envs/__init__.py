@@ -18,30 +18,77 @@ ValueError: unknown environment 'gridwrld' (did you mean 'gridworld'?); choose f
 from __future__ import annotations
 
 import importlib
-import inspect
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import gymnasium as gym
 
-from rlbook._validation import did_you_mean, unknown_name
+from rlbook._registry import Registry
 from rlbook.mdp import FiniteMDP
 
-#: name -> (module, builder function, gymnasium id)
-ENVIRONMENTS = {
-    "gridworld": ("grid", "gridworld", "rlbook/Gridworld-v0"),
-    "gridworld-5x5": ("grid", "gridworld_5x5", "rlbook/Gridworld5x5-v0"),
-    "windy-gridworld": ("grid", "windy_gridworld", "rlbook/WindyGridworld-v0"),
-    "cliff-walking": ("grid", "cliff_walking", "rlbook/CliffWalking-v0"),
-    "random-walk": ("walks", "random_walk", "rlbook/RandomWalk-v0"),
-    "short-corridor": ("walks", "short_corridor", "rlbook/ShortCorridor-v0"),
-    "gambler": ("gambler", "gambler", "rlbook/Gambler-v0"),
-    "car-rental": ("car_rental", "car_rental", "rlbook/CarRental-v0"),
-    "blackjack": ("blackjack", "blackjack", "rlbook/Blackjack-v0"),
-    "maximization-bias": ("bias", "maximization_bias", "rlbook/MaximizationBias-v0"),
-}
+__all__ = [
+    "ENVIRONMENTS",
+    "Environment",
+    "builder",
+    "describe",
+    "from_ascii",
+    "make",
+    "make_gymnasium",
+    "names",
+]
 
-__all__ = ["ENVIRONMENTS", "builder", "describe", "from_ascii", "make", "names"]
+
+class Environment(NamedTuple):
+    """Where a named environment is built, and its gymnasium id.
+
+    Attributes
+    ----------
+    module : str
+        The module of :mod:`rlbook.envs` that builds it (``"grid"``), imported on first use.
+    function : str
+        The builder in that module (``"gridworld"``); its keywords are the options.
+    gym_id : str
+        The id it is registered under with gymnasium (``"rlbook/Gridworld-v0"``).
+    """
+
+    module: str
+    function: str
+    gym_id: str
+
+    def load(self) -> Callable[..., FiniteMDP]:
+        """The builder, imported on first use.
+
+        Returns
+        -------
+        callable
+            ``rlbook.envs.<module>.<function>``, returning a FiniteMDP.
+        """
+        builder: Callable[..., FiniteMDP] = getattr(
+            importlib.import_module(f"{__name__}.{self.module}"), self.function
+        )
+        return builder
+
+
+#: Every environment by name, in the order of the course.
+ENVIRONMENTS: Registry[Environment] = Registry(
+    "environment",
+    (
+        ("gridworld", Environment("grid", "gridworld", "rlbook/Gridworld-v0")),
+        ("gridworld-5x5", Environment("grid", "gridworld_5x5", "rlbook/Gridworld5x5-v0")),
+        ("windy-gridworld", Environment("grid", "windy_gridworld", "rlbook/WindyGridworld-v0")),
+        ("cliff-walking", Environment("grid", "cliff_walking", "rlbook/CliffWalking-v0")),
+        ("random-walk", Environment("walks", "random_walk", "rlbook/RandomWalk-v0")),
+        ("short-corridor", Environment("walks", "short_corridor", "rlbook/ShortCorridor-v0")),
+        ("gambler", Environment("gambler", "gambler", "rlbook/Gambler-v0")),
+        ("car-rental", Environment("car_rental", "car_rental", "rlbook/CarRental-v0")),
+        ("blackjack", Environment("blackjack", "blackjack", "rlbook/Blackjack-v0")),
+        (
+            "maximization-bias",
+            Environment("bias", "maximization_bias", "rlbook/MaximizationBias-v0"),
+        ),
+    ),
+    builder=Environment.load,
+)
 
 
 def names() -> list[str]:
@@ -50,9 +97,9 @@ def names() -> list[str]:
     Returns
     -------
     list of str
-        The keys of ``ENVIRONMENTS``.
+        The names in ``ENVIRONMENTS``.
     """
-    return list(ENVIRONMENTS)
+    return ENVIRONMENTS.names()
 
 
 def builder(name: str) -> Callable[..., FiniteMDP]:
@@ -68,10 +115,7 @@ def builder(name: str) -> Callable[..., FiniteMDP]:
     callable
         The builder, e.g. :func:`rlbook.envs.grid.gridworld`, returning a FiniteMDP.
     """
-    if name not in ENVIRONMENTS:
-        raise unknown_name("environment", name, ENVIRONMENTS)
-    module, function, _ = ENVIRONMENTS[name]
-    return getattr(importlib.import_module(f"{__name__}.{module}"), function)
+    return ENVIRONMENTS.get(name).load()
 
 
 def describe(name: str) -> str:
@@ -87,8 +131,7 @@ def describe(name: str) -> str:
     str
         One line citing the book's example (``name`` itself if the builder has no docstring).
     """
-    doc = inspect.getdoc(builder(name)) or ""
-    return doc.splitlines()[0] if doc else name
+    return ENVIRONMENTS.describe(name)
 
 
 def make(name: str, **options: Any) -> FiniteMDP:
@@ -111,15 +154,8 @@ def make(name: str, **options: Any) -> FiniteMDP:
     ValueError
         With a "did you mean" for an unknown name or option.
     """
-    build = builder(name)
-    params = inspect.signature(build).parameters
-    for key in options:
-        if key not in params:
-            raise ValueError(
-                f"{name} has no option {key!r}{did_you_mean(key, params)}; "
-                f"its options are {', '.join(params) or 'none'}"
-            )
-    return build(**options)
+    mdp: FiniteMDP = ENVIRONMENTS.make(name, **options)
+    return mdp
 
 
 def make_gymnasium(name: str, render_mode: str | None = None, **options: Any) -> gym.Env:
@@ -152,9 +188,9 @@ def __getattr__(name: str) -> Any:
 
 
 def _register() -> None:
-    for name, (_, _, env_id) in ENVIRONMENTS.items():
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=make_gymnasium, kwargs={"name": name})
+    for name, environment in ENVIRONMENTS.items():
+        if environment.gym_id not in gym.registry:
+            gym.register(id=environment.gym_id, entry_point=make_gymnasium, kwargs={"name": name})
 
 
 _register()

@@ -29,7 +29,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from rlbook._validation import unknown_name
+from rlbook._registry import Registry
 
 #: The chapter modules, in the order of the course.
 CHAPTERS = ("ch02_bandits", "ch04_dp", "ch05_mc", "ch06_td", "ch12_traces", "ch06_control")
@@ -76,20 +76,29 @@ class FigureResult:
         return f"FigureResult(data: {shapes})"
 
 
-def registry() -> dict[str, FigureSpec]:
-    """Every declared figure by name, gathered from the chapter modules.
+def _summary(declared: FigureSpec) -> str:
+    return f"{declared.title} ({declared.section})"
+
+
+def registry() -> Registry[FigureSpec]:
+    """Every declared figure by name, gathered from the chapter modules' ``FIGURES``.
+
+    The chapters are imported on the first call (they import the algorithms and
+    matplotlib); nothing is kept between calls but Python's own module cache.
 
     Returns
     -------
-    dict of str to FigureSpec
-        In the order of the course (``CHAPTERS``, then each chapter's ``FIGURES``).
+    Registry of FigureSpec
+        In the order of the course (``CHAPTERS``, then each chapter's ``FIGURES``); its
+        ``describe`` is the title and the section.
     """
-    specs: dict[str, FigureSpec] = {}
-    for chapter in CHAPTERS:
-        module = importlib.import_module(f"{__name__}.{chapter}")
-        for spec in module.FIGURES:
-            specs[spec.name] = spec
-    return specs
+    modules = [importlib.import_module(f"{__name__}.{chapter}") for chapter in CHAPTERS]
+    return Registry(
+        "figure",
+        ((declared.name, declared) for module in modules for declared in module.FIGURES),
+        builder=lambda declared: declared.function,
+        summary=_summary,
+    )
 
 
 def names() -> list[str]:
@@ -98,9 +107,9 @@ def names() -> list[str]:
     Returns
     -------
     list of str
-        The keys of :func:`registry`.
+        The names in :func:`registry`.
     """
-    return list(registry())
+    return registry().names()
 
 
 def spec(name: str) -> FigureSpec:
@@ -116,10 +125,7 @@ def spec(name: str) -> FigureSpec:
     FigureSpec
         Its declaration: title, section, function, sizes and seed.
     """
-    specs = registry()
-    if name not in specs:
-        raise unknown_name("figure", name, specs)
-    return specs[name]
+    return registry().get(name)
 
 
 def make(name: str, *, quick: bool = False, seed: int | None = None) -> FigureResult:
@@ -139,9 +145,13 @@ def make(name: str, *, quick: bool = False, seed: int | None = None) -> FigureRe
     FigureResult
         The matplotlib Figure and the numbers it drew.
     """
-    declared = spec(name)
+    figures = registry()
+    declared = figures.get(name)
     size = declared.quick if quick else declared.full
-    return declared.function(rng=declared.seed if seed is None else seed, **size)
+    result: FigureResult = figures.make(
+        name, rng=declared.seed if seed is None else seed, **size
+    )
+    return result
 
 
 def _write_atomically(path: Path, write: Callable[[str], None]) -> None:
