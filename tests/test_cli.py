@@ -129,6 +129,23 @@ def test_console_entry_point_exit_status():
     assert done.returncode == 0 and "rlbook" in done.stdout
 
 
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["run", "epsilon-greedy", "--runs", "20", "--steps", "50"],
+        ["run", "sarsa", "--env", "gridworld", "--runs", "2", "--episodes", "20"],
+    ],
+)
+def test_progress_bar_is_on_stderr_and_only_on_a_terminal_unless_forced(capsys, argv):
+    status, out, err = run(capsys, *argv)
+    assert status == 0 and err == ""  # stderr is not a terminal here
+    status, forced_out, forced_err = run(capsys, *argv, "--progress")
+    assert status == 0 and forced_out == out  # the same seed, the same report
+    assert "100%" in forced_err
+    status, _, err = run(capsys, *argv, "--no-progress")
+    assert status == 0 and err == ""
+
+
 # ---------------------------------------------------------------------- bandits
 def test_run_epsilon_greedy_summary_json_and_plot(capsys, tmp_path):
     path, png = tmp_path / "b.json", tmp_path / "b.png"

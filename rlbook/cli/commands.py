@@ -19,13 +19,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm.auto import tqdm
 
 from rlbook import __version__, envs
 from rlbook._registry import unknown
 from rlbook.cli import catalogue as algorithms
 
 #: Parameters the command line fills in itself rather than offering as options.
-FILLED_IN = {"env", "mdp", "policy", "target", "behavior", "rng", "V0", "history", "problem"}
+FILLED_IN = {
+    "env", "mdp", "policy", "target", "behavior", "rng", "V0", "history", "problem", "progress",
+}
 
 
 class UsageError(ValueError):
@@ -86,7 +89,7 @@ def _option_type(parameter: inspect.Parameter):
     if isinstance(default, tuple):
         return _tuple_of_numbers
     annotation = str(parameter.annotation)
-    if parameter.name == "progress" or "Callable" in annotation:
+    if "Callable" in annotation:
         return None
     for name, kind in (("float", float), ("int", int), ("str", str)):
         if re.search(rf"\b{name}\b", annotation):
@@ -165,13 +168,43 @@ def _env_options(pairs: Sequence[str]) -> dict[str, Any]:
     return options
 
 
+class _Progress:
+    """A progress bar on stderr (``tqdm.auto``), fed as ``progress(done, total)``.
+
+    That is the callback the bandit methods take; learning methods are watched through
+    :class:`_CountingEnv`. The bar is made on the first call, so a command that reports no
+    progress (a DP solve) draws none. ``enabled=None`` draws it only when stderr is a
+    terminal, which keeps pipes, tests and CI logs clean; True forces it, False hides it.
+    """
+
+    def __init__(self, label: str, unit: str, enabled: bool | None) -> None:
+        self.label, self.unit, self.enabled = label, unit, enabled
+        self._bar: Any = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is None:
+            self._bar = tqdm(
+                total=total,
+                desc=self.label,
+                unit=self.unit,
+                file=sys.stderr,
+                disable=None if self.enabled is None else not self.enabled,
+                dynamic_ncols=True,
+            )
+        self._bar.update(done - self._bar.n)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
 class _CountingEnv:
     """A simulator seen through a counter of the episodes it starts, for the progress bar.
 
     Learning methods never print; the command line watches their ``reset`` calls instead.
     """
 
-    def __init__(self, env: Any, total: int, progress: _Progress):
+    def __init__(self, env: Any, total: int, progress: _Progress) -> None:
         self._env, self._total, self._progress, self._started = env, total, progress, 0
 
     def __getattr__(self, name: str) -> Any:
@@ -184,25 +217,6 @@ class _CountingEnv:
 
     def step(self, s: Any, a: Any, rng: Any = None) -> Any:
         return self._env.step(s, a, rng)
-
-
-class _Progress:
-    """A progress bar on stderr, drawn only when stderr is a terminal."""
-
-    def __init__(self, label: str, enabled: bool):
-        self.label, self.enabled, self.shown = label, enabled, -1
-
-    def __call__(self, done: int, total: int) -> None:
-        percent = int(100 * done / max(total, 1))
-        if not self.enabled or percent == self.shown:
-            return
-        self.shown = percent
-        bar = "#" * (percent // 4)
-        print(f"\r{self.label} [{bar:25s}] {percent:3d}%", end="", file=sys.stderr, flush=True)
-
-    def close(self) -> None:
-        if self.enabled and self.shown >= 0:
-            print(file=sys.stderr, flush=True)
 
 
 # ---------------------------------------------------------------------- commands
@@ -255,10 +269,11 @@ def _algorithm_parser(
         parser.add_argument("--seed", type=int, default=0, help="seed of the random generator")
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
     parser.add_argument("--plot", metavar="PATH", help="save a picture of the results")
+    _add_progress_option(parser)
     if env is not None:
         group = parser.add_argument_group(f"options of {env}")
         add_signature_options(group, algorithm.problems.function(env), prefix=ENV_PREFIX,
-                              skip={*taken, "seed", "json", "plot", "env"})  # fmt: skip
+                              skip={*taken, "seed", "json", "plot", "env", "progress"})  # fmt: skip
     return parser
 
 
@@ -305,7 +320,7 @@ def _policies(which: str | None, mdp: Any) -> tuple:
 
 
 def _cmd_algorithm(args, kind: str | None) -> int:
-    from rlbook.cli.report import REPORTS, Run
+    from rlbook.cli.report import Run, report
 
     algorithm = algorithms.get(args.algorithm, kind)
     pre = _Parser(add_help=False)
@@ -314,12 +329,13 @@ def _cmd_algorithm(args, kind: str | None) -> int:
     if env is not None:
         algorithm.problems.get(env)  # an unknown name is a ValueError with "did you mean"
     options = _algorithm_parser(args.command, algorithm, env).parse_args(args.options)
-    progress = _Progress(algorithm.name, enabled=sys.stderr.isatty())
+    unit = "step" if algorithm.kind == "bandit" else "episode"
+    progress = _Progress(algorithm.name, unit, enabled=options.show_progress)
     problem, result, kwargs, policies = _call(algorithm, options, progress)
     evaluated = policies[0] if policies else None
     run = Run(algorithm, options.env, problem, result, kwargs, options.json, options.plot,
               evaluated)  # fmt: skip
-    REPORTS[algorithm.kind](run)
+    report(run)
     return 0
 
 
@@ -330,12 +346,26 @@ def _cmd_figures(args) -> int:
     for name in args.names:
         declared.get(name)  # an unknown name is a ValueError with "did you mean"
     chosen = args.names or declared.names()
-    for i, name in enumerate(chosen, 1):
-        print(f"[{i}/{len(chosen)}] {name} ...", file=sys.stderr, flush=True)
+    disable = None if args.show_progress is None else not args.show_progress
+    bar = tqdm(chosen, unit="figure", file=sys.stderr, disable=disable, dynamic_ncols=True)
+    for name in bar:
+        bar.set_description_str(name)
         record = figures.save(name, args.out, quick=args.quick)
-        print(f"{Path(args.out) / (name + '.png')}  ({record['seconds']} s)")
+        # through the bar, which clears itself from the terminal around the line
+        bar.write(f"{Path(args.out) / (name + '.png')}  ({record['seconds']} s)", file=sys.stdout)
+    bar.close()
     print(f"gallery: {Path(args.out) / 'README.md'}")
     return 0
+
+
+def _add_progress_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--progress",
+        dest="show_progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="a progress bar on stderr (default: only when stderr is a terminal)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -365,6 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
     figs.add_argument("names", nargs="*", metavar="NAME", help="figures to make (default: all)")
     figs.add_argument("--quick", action="store_true", help="small sizes, for a quick look")
     figs.add_argument("--out", default="figures", help="output folder (default: figures)")
+    _add_progress_option(figs)
     return parser
 
 

@@ -1,18 +1,28 @@
-"""What ``rlbook run`` and ``rlbook solve`` print, save as JSON and draw, per kind of algorithm.
+"""What ``rlbook run`` and ``rlbook solve`` print, save as JSON and draw, per type of result.
 
-Each ``report_<kind>(run)`` takes a :class:`Run` (the algorithm, its problem, its result and
-the keyword arguments it was called with) and writes the summary to stdout, the JSON file and
-the picture when they were asked for.
+:func:`report` takes a :class:`Run` (the algorithm, its problem, its result and the keyword
+arguments it was called with) and hands it to the report of its result's type (``REPORTS``):
+each ``report_<kind>(run)`` writes the summary to stdout, the JSON file and the picture when
+they were asked for.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from rlbook.results import (
+    ActorCriticResult,
+    BanditResult,
+    ControlResult,
+    DPResult,
+    PredictionResult,
+)
 
 #: Summaries are taken over this last fraction of the steps (or episodes).
 TAIL = 0.1
@@ -188,7 +198,7 @@ def report_learning(run: Run) -> None:
         "returns": returns.mean(axis=0).tolist(), "lengths": lengths.mean(axis=0).tolist(),
     }  # fmt: skip
     digits = 2
-    if hasattr(result, "Q"):
+    if isinstance(result, ControlResult):
         from rlbook.policy import greedy
 
         Q = result.Q if np.ndim(result.Q) == 2 else result.Q.mean(axis=0)
@@ -202,7 +212,7 @@ def report_learning(run: Run) -> None:
         print("\nIts values max_a Q(s, a):")
         print(format_values(mdp, V, digits=digits))
         payload.update(V=V.tolist(), policy=policy.tolist())
-    elif hasattr(result, "H"):  # actor-critic: a softmax actor and a state-value critic
+    elif isinstance(result, ActorCriticResult):  # a softmax actor and a state-value critic
         pi = result.policy if np.ndim(result.policy) == 2 else result.policy.mean(axis=0)
         V = np.where(mdp.terminal, 0.0, np.atleast_2d(result.V).mean(axis=0))
         print(f"\nMost probable actions of the actor (policy averaged over {runs} runs):")
@@ -245,5 +255,29 @@ def _plot_learning(run: Run, returns: np.ndarray) -> None:
     fig.savefig(run.plot_path, dpi=110)
 
 
-#: The report of each kind of algorithm (``Algorithm.kind``).
-REPORTS = {"dp": report_dp, "bandit": report_bandit, "learning": report_learning}
+#: The report of each type of result, tried in order (a subclass is reported as its base).
+REPORTS: tuple[tuple[type | tuple[type, ...], Callable[[Run], None]], ...] = (
+    (DPResult, report_dp),
+    (BanditResult, report_bandit),
+    ((ControlResult, ActorCriticResult, PredictionResult), report_learning),
+)
+
+
+def report(run: Run) -> None:
+    """Print, save and draw ``run``'s result with the report of its type.
+
+    Parameters
+    ----------
+    run : Run
+        The call and its result.
+
+    Raises
+    ------
+    TypeError
+        For a result of a type no report knows.
+    """
+    for types, report_type in REPORTS:
+        if isinstance(run.result, types):
+            report_type(run)
+            return
+    raise TypeError(f"no report for a {type(run.result).__name__}")
