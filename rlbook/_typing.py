@@ -78,6 +78,13 @@ class ContinuousSimulator(Simulator, Protocol):
 
 
 @runtime_checkable
+class Discounted(Protocol):
+    """A simulator that carries its discount ``gamma`` (a FiniteMDP does; gymnasium's don't)."""
+
+    gamma: float
+
+
+@runtime_checkable
 class StatefulSimulator(Protocol):
     """A simulator whose runs keep state of their own (copies of a gymnasium environment).
 

@@ -22,7 +22,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from rlbook._validation import RNGLike, check_positive, check_probability, check_rng
+from rlbook._typing import DiscreteSimulator
+from rlbook._validation import (
+    PROB_TOL,
+    RNGLike,
+    check_positive,
+    check_probability,
+    check_rng,
+)
+from rlbook.mdp import FiniteMDP
 
 
 def row_max(Q: np.ndarray) -> np.ndarray:
@@ -289,15 +297,21 @@ def sample(policy: np.ndarray, s: np.ndarray, rng: RNGLike = None) -> np.ndarray
     return np.minimum(a, cum.shape[-1] - 1)
 
 
-def check_policy(mdp, policy: np.ndarray) -> np.ndarray:
+def check_policy(env: DiscreteSimulator, policy: object, name: str = "policy") -> np.ndarray:
     """``policy`` as an (S, A) float array of probabilities over A(s), or a clear ValueError.
+
+    The one policy check of the package (DP, Monte Carlo and TD prediction all use it).
 
     Parameters
     ----------
-    mdp : FiniteMDP
-        The MDP the policy is for: its shape, action sets A(s) and terminal states.
+    env : FiniteMDP or DiscreteSimulator
+        What the policy is for: its shape and action sets A(s), and for a FiniteMDP its
+        terminal states (whose rows may be anything that is 0 outside A(s)) and labels.
     policy : array, shape (S, A)
-        pi(a | s): finite, non-negative, 0 outside A(s), each non-terminal row summing to 1.
+        pi(a | s): finite, non-negative, 0 outside A(s), each non-terminal row summing to 1
+        (within 1e-8).
+    name : str
+        What the caller calls it in messages (``"policy"``, ``"target"``, ``"behavior"``).
 
     Returns
     -------
@@ -310,29 +324,32 @@ def check_policy(mdp, policy: np.ndarray) -> np.ndarray:
         Naming the first state and action where ``policy`` breaks a rule.
     """
     pi = np.asarray(policy, dtype=float)
-    S, A = mdp.n_states, mdp.n_actions
+    S, A = env.n_states, env.n_actions
     if pi.shape != (S, A):
-        raise ValueError(f"policy must have shape (S, A) = {(S, A)}, got {pi.shape}")
+        raise ValueError(f"{name} must have shape (S, A) = {(S, A)}, got {pi.shape}")
+    finite = isinstance(env, FiniteMDP)
+    states = env.state_labels if finite else range(S)
+    actions = env.action_labels if finite else range(A)
     bad = np.argwhere(~np.isfinite(pi) | (pi < 0))
     if bad.size:
         s, a = bad[0]
         raise ValueError(
-            f"policy: probability of action {mdp.action_labels[a]!r} in state "
-            f"{mdp.state_labels[s]!r} is {pi[s, a]:g}, not in [0, 1]"
+            f"{name}: probability of action {actions[a]!r} in state {states[s]!r} is "
+            f"{pi[s, a]:g}, not in [0, 1]"
         )
-    outside = np.argwhere((pi > 0) & ~mdp.allowed)
+    outside = np.argwhere((pi > 0) & ~np.asarray(env.allowed))
     if outside.size:
         s, a = outside[0]
         raise ValueError(
-            f"policy: action {mdp.action_labels[a]!r} is not allowed in state "
-            f"{mdp.state_labels[s]!r} but has probability {pi[s, a]:g}"
+            f"{name}: action {actions[a]!r} is not allowed in state {states[s]!r} but has "
+            f"probability {pi[s, a]:g}"
         )
     totals = pi.sum(axis=1)
-    bad = np.flatnonzero(~mdp.terminal & (np.abs(totals - 1) > 1e-8))
+    live = ~env.terminal if finite else np.ones(S, bool)
+    bad = np.flatnonzero(live & (np.abs(totals - 1) > PROB_TOL))
     if bad.size:
         s = bad[0]
         raise ValueError(
-            f"policy: probabilities in state {mdp.state_labels[s]!r} sum to {totals[s]:.12g}, "
-            f"not 1"
+            f"{name}: probabilities in state {states[s]!r} sum to {totals[s]:.12g}, not 1"
         )
     return pi

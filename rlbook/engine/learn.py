@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from rlbook import policy as _policy
-from rlbook._typing import DiscreteSimulator
+from rlbook._typing import Discounted, DiscreteSimulator
 from rlbook._validation import (
     RNGLike,
     check_count,
@@ -26,7 +26,6 @@ from rlbook._validation import (
     seed_of,
 )
 from rlbook.engine.episodes import Episodes, Transition, simulator
-from rlbook.mdp import FiniteMDP
 from rlbook.results import ControlResult, PredictionResult
 
 #: An exploration rate: a number in [0, 1], or a schedule ``epsilon(episode) -> float``.
@@ -92,7 +91,7 @@ def setup(
         )
     count = check_runs(runs)
     if gamma is None:
-        gamma = sim.gamma if isinstance(sim, FiniteMDP) else 1.0
+        gamma = sim.gamma if isinstance(sim, Discounted) else 1.0
     seed = seed_of(rng)
     return Setup(
         env=sim, runs=1 if count is None else count, squeeze=count is None,

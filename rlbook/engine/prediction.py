@@ -14,7 +14,6 @@ import numpy as np
 
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
-from rlbook.mdp import FiniteMDP
 from rlbook.policy import check_policy
 from rlbook.results import PredictionResult
 
@@ -58,7 +57,7 @@ class PredictionLoop:
         self.setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                                   max_steps=max_steps)  # fmt: skip
         self.env = self.setup.env
-        self.policy = check_any_policy(self.env, policy)
+        self.policy = check_policy(self.env, policy)
         self.gamma = self.setup.gamma
         self.V = _learn.initial_table("initial", initial, (self.env.n_states,), self.setup.runs)
         terminal = getattr(self.env, "terminal", None)  # V(terminal) = 0, as in rlbook.dp
@@ -112,24 +111,6 @@ class PredictionLoop:
         params = {**params, "gamma": self.gamma}
         return _learn.prediction_result(method, params, self.V, self.history, self.sim,
                                         self.setup)  # fmt: skip
-
-
-def check_any_policy(env: Any, policy: Any) -> np.ndarray:
-    """``policy`` as (S, A) probabilities: :func:`rlbook.policy.check_policy` for a FiniteMDP,
-    shape, sign and row sums for another simulator."""
-    if isinstance(env, FiniteMDP):
-        return check_policy(env, policy)
-    pi = np.asarray(policy, dtype=float)
-    shape = (env.n_states, env.n_actions)
-    if pi.shape != shape:
-        raise ValueError(f"policy must have shape (S, A) = {shape}, got {pi.shape}")
-    if not np.all(np.isfinite(pi) & (pi >= 0)):
-        raise ValueError("policy: every probability must be a finite number in [0, 1]")
-    bad = np.flatnonzero(np.abs(pi.sum(axis=1) - 1) > 1e-8)
-    if bad.size:
-        raise ValueError(f"policy: the probabilities of state {bad[0]} sum to "
-                         f"{pi[bad[0]].sum():g}, not 1")  # fmt: skip
-    return pi
 
 
 def quiet() -> Any:

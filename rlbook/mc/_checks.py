@@ -36,23 +36,6 @@ def labels(env: Any) -> tuple:
     return tuple(getattr(env, "state_labels", range(env.n_states)))
 
 
-def check_policy(env: Any, policy: Any, name: str) -> np.ndarray:
-    """``policy`` as an (S, A) array; for a FiniteMDP through ``rlbook.policy.check_policy``."""
-    if all(hasattr(env, k) for k in ("terminal", "state_labels", "action_labels")):
-        try:
-            return _policy.check_policy(env, policy)
-        except ValueError as err:
-            raise ValueError(f"{name} {err}" if name != "policy" else str(err)) from None
-    pi = np.asarray(policy, dtype=float)
-    shape = (env.n_states, env.n_actions)
-    if pi.shape != shape or not np.all(np.isfinite(pi) & (pi >= 0)) or not np.allclose(
-        pi.sum(axis=1), 1.0
-    ):
-        raise ValueError(f"{name} must be an array of shape (S, A) = {shape} of probabilities "
-                         f"with rows summing to 1, got shape {pi.shape}")  # fmt: skip
-    return pi
-
-
 def check_coverage(env: Any, target: np.ndarray, behavior: np.ndarray) -> None:
     """Off-policy learning needs pi(a | s) > 0 => b(a | s) > 0 in every non-terminal state."""
     live = ~np.asarray(getattr(env, "terminal", np.zeros(env.n_states, bool)))
@@ -159,8 +142,8 @@ def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray 
             return a, eps / n_allowed[sim.s] + (1 - eps) * (a == pi)
 
         return epsilon_greedy
-    b = mask / mask.sum(axis=1, keepdims=True) if behavior is None else check_policy(
-        env, behavior, "behavior")
+    b = mask / mask.sum(axis=1, keepdims=True) if behavior is None else _policy.check_policy(
+        env, behavior, "behavior policy")
     check_soft(env, b, mask)
 
     def fixed(Q, sim):

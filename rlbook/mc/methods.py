@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from rlbook import policy as _policy
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
 from rlbook.engine.learn import Epsilon
@@ -18,7 +19,6 @@ from rlbook.mc._checks import (
     check_alpha,
     check_coverage,
     check_flag,
-    check_policy,
     exploring_env,
     history_states,
     state_tables,
@@ -202,7 +202,7 @@ def prediction(
     s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     env, gamma, rng = s_.env, s_.gamma, s_.rng
-    pi = check_policy(env, policy, "policy")
+    pi = _policy.check_policy(env, policy, "policy")
     alpha, first_visit = check_alpha(alpha), check_flag("first_visit", first_visit)
     V, N = state_tables(env, initial, s_.runs)
     record = History(V, s_.episodes, history_states(env, history, s_.runs, s_.episodes))
@@ -296,7 +296,10 @@ def off_policy_prediction(
     s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     env, gamma, rng = s_.env, s_.gamma, s_.rng
-    pi, b = check_policy(env, target, "target"), check_policy(env, behavior, "behavior")
+    pi, b = (
+        _policy.check_policy(env, target, "target policy"),
+        _policy.check_policy(env, behavior, "behavior policy"),
+    )
     check_coverage(env, pi, b)
     weighted, first_visit = check_flag("weighted", weighted), check_flag("first_visit",
                                                                            first_visit)
