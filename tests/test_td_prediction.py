@@ -1,9 +1,10 @@
 """TD prediction: convergence to v_pi, the equivalences of chapters 7 and 12, batch updating.
 
-The reference implementations below are deliberately naive: one run, one episode at a time,
-Python loops written from the book's boxes and definitions. The library's lockstep methods
-must agree with them on the very same episodes, which :func:`replay` regenerates from the
-seed (the policy's draws and the simulator's are the only randomness, in the same order).
+The references are the naive versions of :mod:`rlbook.reference.td` (one run, one episode
+at a time, Python loops written from the book's boxes and definitions) and, for batch
+updating, the two below. The library's lockstep methods must agree with them on the very
+same episodes, which :func:`replay` regenerates from the seed (the policy's draws and the
+simulator's are the only randomness, in the same order).
 """
 
 import warnings
@@ -13,6 +14,7 @@ import pytest
 
 import rlbook as rl
 from rlbook.episodes import Episodes
+from rlbook.reference import td as ref
 
 
 def walk5():
@@ -46,104 +48,13 @@ def replay(mdp, pi, *, episodes, runs, seed, max_steps=None):
     return out
 
 
-def unpack(episode):
-    states = [s for s, _, _, _ in episode] + [episode[-1][2]]
-    rewards = [None] + [r for _, r, _, _ in episode]
-    return states, rewards, len(episode), episode[-1][3]
+def book(run):
+    """One run's episodes as the (S, R) pairs of :mod:`rlbook.reference.td`."""
+    return [(np.array([s for s, _, _, _ in episode] + [episode[-1][2]]),
+             np.array([np.nan] + [r for _, r, _, _ in episode])) for episode in run]  # fmt: skip
 
 
-# ---------------------------------------------------------------------- reference implementations
-def td_lambda_reference(episodes, V0, *, alpha, lam, gamma, trace):
-    V, history = V0.copy(), [V0.copy()]
-    for episode in episodes:
-        z = np.zeros_like(V)
-        for s, r, s2, terminated in episode:
-            delta = r + gamma * (0.0 if terminated else V[s2]) - V[s]
-            z *= gamma * lam
-            if trace == "accumulating":
-                z[s] += 1
-            elif trace == "replacing":
-                z[s] = 1
-            else:
-                z[s] = (1 - alpha) * z[s] + 1
-            V = V + alpha * delta * z
-        history.append(V.copy())
-    return np.array(history)
-
-
-def n_step_reference(episodes, V0, *, n, alpha, gamma):
-    """The box of section 7.1; a truncated episode's tail bootstraps from V(S_T) as it is
-    when the episode is cut."""
-    V, history = V0.copy(), [V0.copy()]
-    for episode in episodes:
-        states, rewards, T, terminal = unpack(episode)
-        end_value = None
-        for t in range(T + n - 1):
-            if t == T:
-                end_value = V[states[T]]
-            tau = t - n + 1
-            if tau < 0:
-                continue
-            h = min(tau + n, T)
-            G = sum(gamma ** (i - tau - 1) * rewards[i] for i in range(tau + 1, h + 1))
-            if h < T:
-                G += gamma**n * V[states[h]]
-            elif not terminal:
-                G += gamma ** (h - tau) * (V[states[T]] if t < T else end_value)
-            V[states[tau]] += alpha * (G - V[states[tau]])
-        history.append(V.copy())
-    return np.array(history)
-
-
-def lambda_return_reference(episodes, V0, *, lam, alpha, gamma, summed=False):
-    """Section 12.1 from the definition: G^lambda_t as the weighted sum of n-step returns."""
-    V, history = V0.copy(), [V0.copy()]
-    for episode in episodes:
-        states, rewards, T, terminal = unpack(episode)
-        start = V.copy()
-
-        def value(k, start=start, states=states, T=T, terminal=terminal):
-            return 0.0 if (k == T and terminal) else start[states[k]]
-
-        def G(t, n, rewards=rewards):
-            steps = sum(gamma ** (i - t - 1) * rewards[i] for i in range(t + 1, t + n + 1))
-            return steps + gamma**n * value(t + n)
-
-        targets = [(1 - lam) * sum(lam ** (n - 1) * G(t, n) for n in range(1, T - t))
-                   + lam ** (T - t - 1) * G(t, T - t) for t in range(T)]  # fmt: skip
-        for t in range(T):
-            old = start[states[t]] if summed else V[states[t]]
-            V[states[t]] += alpha * (targets[t] - old)
-        history.append(V.copy())
-    return np.array(history)
-
-
-def online_lambda_return_reference(episodes, V0, *, lam, alpha, gamma):
-    """Section 12.4: at every horizon h, redo the episode's updates from its start with the
-    truncated lambda-returns G^lambda_{t:h}, whose n-step returns bootstrap from the weights
-    theta_{t+n-1} of the horizon before."""
-    V, history = V0.copy(), [V0.copy()]
-    for episode in episodes:
-        states, rewards, T, terminal = unpack(episode)
-        theta = [V.copy()]
-        for h in range(1, T + 1):
-
-            def value(k, theta=theta, states=states, T=T, terminal=terminal):
-                return 0.0 if (k == T and terminal) else theta[k - 1][states[k]]
-
-            G = [0.0] * (h + 1)
-            G[h] = value(h)
-            for t in range(h - 1, -1, -1):
-                G[t] = rewards[t + 1] + gamma * ((1 - lam) * value(t + 1) + lam * G[t + 1])
-            w = theta[0].copy()
-            for t in range(h):
-                w[states[t]] += alpha * (G[t] - w[states[t]])
-            theta.append(w)
-        V = theta[T]
-        history.append(V.copy())
-    return np.array(history)
-
-
+# ---------------------------------------------------------------------- batch references
 def certainty_equivalence(episodes, S, gamma, initial):
     """The values of the maximum-likelihood model of the episodes (section 6.3)."""
     N, C, b = np.zeros(S), np.zeros((S, S)), np.zeros(S)
@@ -226,8 +137,8 @@ def test_td_lambda_with_each_trace_is_the_backward_view_step_by_step():
         result = rl.td.prediction(mdp, pi, episodes=6, alpha=0.2, lam=0.7, trace=trace,
                                   gamma=0.9, initial=V0, runs=3, rng=4)  # fmt: skip
         for i in range(3):
-            expected = td_lambda_reference(episodes[i], V0, alpha=0.2, lam=0.7, gamma=0.9,
-                                           trace=trace)  # fmt: skip
+            _, expected = ref.td_lambda(mdp, pi, episodes=book(episodes[i]), alpha=0.2,
+                                        lam=0.7, gamma=0.9, trace=trace, initial=V0)  # fmt: skip
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-12)
 
 
@@ -258,8 +169,9 @@ def test_lambda_return_is_the_weighted_sum_of_n_step_returns(summed, make, gamma
                                                 summed=summed, gamma=gamma, initial=V0,
                                                 max_steps=max_steps, runs=3, rng=5)  # fmt: skip
         for i in range(3):
-            expected = lambda_return_reference(episodes[i], V0, lam=lam, alpha=0.3,
-                                               gamma=gamma, summed=summed)  # fmt: skip
+            _, expected = ref.offline_lambda_return(mdp, pi, episodes=book(episodes[i]),
+                                                    lam=lam, alpha=0.3, gamma=gamma,
+                                                    summed=summed, initial=V0)  # fmt: skip
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-10)
 
 
@@ -274,8 +186,9 @@ def test_true_online_td_lambda_equals_the_online_lambda_return_algorithm(gamma, 
                                               gamma=gamma, initial=V0, max_steps=max_steps,
                                               runs=3, rng=6)  # fmt: skip
         for i in range(3):
-            expected = online_lambda_return_reference(episodes[i], V0, lam=lam, alpha=0.3,
-                                                      gamma=gamma)  # fmt: skip
+            _, expected = ref.online_lambda_return(mdp, pi, episodes=book(episodes[i]),
+                                                   lam=lam, alpha=0.3, gamma=gamma,
+                                                   initial=V0)  # fmt: skip
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-10)
 
 
@@ -290,7 +203,8 @@ def test_n_step_td_is_the_book_algorithm(n, gamma, max_steps):
                                      initial=V0, max_steps=max_steps, runs=4,
                                      rng=7)  # fmt: skip
     for i in range(4):
-        expected = n_step_reference(episodes[i], V0, n=n, alpha=0.4, gamma=gamma)
+        _, expected = ref.n_step_td(mdp, pi, episodes=book(episodes[i]), n=n, alpha=0.4,
+                                    gamma=gamma, initial=V0)  # fmt: skip
         np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-12)
 
 
@@ -344,8 +258,9 @@ def test_example_6_2_td_beats_constant_alpha_mc_on_the_random_walk():
 
     td = error(rl.td.prediction, alpha=0.05)
     # constant-alpha MC: V(S_t) <- V(S_t) + alpha [G_t - V(S_t)] at the end of the episode
-    mc = {a: error(rl.td.lambda_return_prediction, lam=1.0, alpha=a) for a in (0.01, 0.02,
-                                                                              0.03, 0.04)}
+    mc = {
+        a: error(rl.td.lambda_return_prediction, lam=1.0, alpha=a) for a in (0.01, 0.02, 0.03, 0.04)
+    }
     best_mc = min(curve[-1] for curve in mc.values())
     assert td[-1] < 0.8 * best_mc
     assert td[0] == pytest.approx(np.sqrt(np.mean((0.5 - true[1:6]) ** 2)))
