@@ -117,6 +117,17 @@ def test_every_run_of_a_lockstep_call_is_the_reference_on_its_episodes(name, set
         np.testing.assert_allclose(result.history[i], history, rtol=0, atol=1e-10)
 
 
+@pytest.mark.parametrize("summed", [False, True])
+def test_the_lambda_return_of_an_episode_longer_than_its_first_buffers(summed):
+    mdp = walk19()
+    pi = rl.policy.uniform(mdp)
+    common = dict(episodes=2, alpha=0.1, lam=0.7, summed=summed, gamma=0.95, rng=1)
+    result = rl.td.lambda_return_prediction(mdp, pi, **common)
+    assert result.lengths[0] > 64  # the fast code's episode buffers start 64 steps long
+    _, history = ref.offline_lambda_return(mdp, pi, **common)
+    np.testing.assert_allclose(result.history, history, rtol=0, atol=1e-10)
+
+
 # ---------------------------------------------------------------------- convergence to v_pi
 @pytest.fixture(scope="module")
 def long_runs():
