@@ -1,7 +1,5 @@
 """TD control: convergence to DP, exact equivalences, the textbook's results, and the contract."""
 
-import itertools
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -9,6 +7,7 @@ import pytest
 import rlbook as rl
 from rlbook import _learn, td_control
 from rlbook._traces import TRACES, TracedTable
+from rlbook.reference import control as ref
 
 CONTROL = {
     "sarsa": rl.td.sarsa,
@@ -139,47 +138,16 @@ def test_q_lambda_with_lam_0_is_q_learning(name):
                                   rl.td.q_learning(env, **kw).Q)  # fmt: skip
 
 
-def reference_n_step_sarsa(rewards, *, n, alpha, gamma, episodes, max_steps):
-    """The boxed algorithm of section 7.2 on the one-action chain, one episode at a time."""
-    L = len(rewards)
-    Q = np.zeros(L + 1)
-    for _ in range(episodes):
-        T = min(L, max_steps)
-        for tau in range(T):  # each update only reads Q of later states, so in order of tau
-            steps = range(tau + 1, min(tau + n, T) + 1)
-            G = sum(gamma ** (i - tau - 1) * rewards[i - 1] for i in steps)
-            if tau + n < T:
-                G += gamma**n * Q[tau + n]
-            elif T < L:  # truncated: bootstrap from the last state
-                G += gamma ** (T - tau) * Q[T]
-            Q[tau] += alpha * (G - Q[tau])
-    return Q
-
-
-def reference_sarsa_lambda(rewards, *, lam, trace, alpha, gamma, episodes, max_steps):
-    """Sarsa(lambda) of section 12.7 with dense traces on the one-action chain."""
-    L = len(rewards)
-    Q = np.zeros(L + 1)
-    for _ in range(episodes):
-        z = np.zeros(L + 1)
-        T = min(L, max_steps)
-        for t in range(T):
-            delta = rewards[t] + gamma * (Q[t + 1] if t + 1 < L else 0.0) - Q[t]
-            z *= gamma * lam
-            bumped = {"accumulating": z[t] + 1, "replacing": 1.0, "dutch": (1 - alpha) * z[t] + 1}
-            z[t] = bumped[trace]
-            Q += alpha * delta * z
-    return Q
-
-
 @pytest.mark.parametrize("n", [1, 2, 3, 5, 9])
 @pytest.mark.parametrize("max_steps", [None, 3])
 def test_n_step_sarsa_is_the_book_algorithm_including_the_tail_of_each_episode(n, max_steps):
     rewards = (1.0, -2.0, 3.0, 0.5, 2.0)
     result = rl.td.n_step_sarsa(chain(rewards), episodes=7, n=n, alpha=0.4, epsilon=0.1,
                                 max_steps=max_steps, runs=3, rng=0)  # fmt: skip
-    expected = reference_n_step_sarsa(rewards, n=n, alpha=0.4, gamma=0.9, episodes=7,
-                                      max_steps=max_steps or 100)  # fmt: skip
+    # the boxed algorithm of section 7.2, one episode at a time (one action: no choices)
+    Q, _ = ref.n_step_sarsa(chain(rewards), episodes=7, n=n, alpha=0.4, epsilon=0.1, gamma=0.9,
+                            max_steps=max_steps or 100, rng=0)  # fmt: skip
+    expected = Q[:, 0]
     for Q in result.Q:
         np.testing.assert_allclose(Q[:, 0], expected, rtol=1e-12, atol=1e-12)
     assert result.truncated.all() == (max_steps == 3)
@@ -191,26 +159,14 @@ def test_sarsa_lambda_and_q_lambda_are_the_dense_trace_algorithm(trace, max_step
     rewards = (1.0, -2.0, 3.0, 0.5, 2.0)
     kw = dict(episodes=6, alpha=0.4, epsilon=0.1, lam=0.7, trace=trace, max_steps=max_steps,
               runs=2, rng=0)  # fmt: skip
-    expected = reference_sarsa_lambda(rewards, lam=0.7, trace=trace, alpha=0.4, gamma=0.9,
-                                      episodes=6, max_steps=max_steps or 100)  # fmt: skip
+    # Sarsa(lambda) of section 12.7 with dense traces (one action: no choices)
+    Q, _ = ref.sarsa_lambda(chain(rewards), episodes=6, alpha=0.4, epsilon=0.1, lam=0.7,
+                            trace=trace, gamma=0.9, max_steps=max_steps or 100, rng=0)  # fmt: skip
+    expected = Q[:, 0]
     # With one action every action is greedy: Q(lambda) never cuts and is Sarsa(lambda).
     for method in (rl.td.sarsa, rl.td.q_lambda):
         for Q in method(chain(rewards), **kw).Q:
             np.testing.assert_allclose(Q[:, 0], expected, rtol=1e-12, atol=1e-12)
-
-
-def reference_watkins(R, Q0, actions, *, alpha, gamma, lam):
-    """Watkins's Q(lambda), replacing traces, along a given action sequence of the 2-action
-    chain: the traces are cut before an action that is not greedy for the current Q."""
-    Q, z = Q0.copy(), np.zeros_like(Q0)
-    for t, a in enumerate(actions):
-        if Q[t, a] < Q[t].max():
-            z[:] = 0.0
-        delta = R[t, a] + gamma * (Q[t + 1].max() if t + 1 < len(actions) else 0.0) - Q[t, a]
-        z *= gamma * lam
-        z[t, a] = 1.0
-        Q += alpha * delta * z
-    return Q
 
 
 def test_q_lambda_cuts_the_traces_after_an_exploratory_action():
@@ -226,8 +182,16 @@ def test_q_lambda_cuts_the_traces_after_an_exploratory_action():
     mdp = rl.FiniteMDP.from_arrays(P, R, gamma=0.9, initial=np.eye(L + 1)[0],
                                    terminal=np.arange(L + 1) == L)  # fmt: skip
     Q0 = np.array([[1.0, 0.0]] * L + [[0.0, 0.0]])
-    expected = [reference_watkins(R, Q0, seq, alpha=0.5, gamma=0.9, lam=0.8)
-                for seq in itertools.product((0, 1), repeat=L)]  # fmt: skip
+    # Watkins's Q(lambda) of rlbook.reference, replacing traces cut before an action that is
+    # not greedy for the current Q: 64 of its runs play the 8 sequences, one outcome each.
+    rng = np.random.default_rng(1)
+    expected = []
+    for _ in range(64):
+        Q, _ = ref.q_lambda(mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0,
+                            rng=rng)  # fmt: skip
+        if not any(np.abs(Q - e).max() < 1e-12 for e in expected):
+            expected.append(Q)
+    assert len(expected) == 2**L  # every sequence, each with an outcome of its own
     result = rl.td.q_lambda(mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0,
                             runs=64, rng=0)  # fmt: skip
     which = [[np.abs(Q - e).max() < 1e-12 for e in expected] for Q in result.Q]
