@@ -16,6 +16,7 @@ import functools
 
 import numpy as np
 import pytest
+import scipy.stats
 
 import rlbook as rl
 from rlbook.reference import control as ref
@@ -131,8 +132,10 @@ def test_every_fast_run_is_a_reference_run_and_as_frequent(name):
     fast_count = np.bincount(gap.argmin(axis=1), minlength=16)
     ref_count = np.bincount(ref_index, minlength=16)
     assert np.all(fast_count > 0)  # ...every one was played...
-    # ...and as often: counts of a rare outcome are about Poisson, var(difference) ~ sum
-    assert np.all(np.abs(fast_count - ref_count) <= 4 * np.sqrt(fast_count + ref_count))
+    # ...and as often: the chi-square statistic of two samples of the same size, against
+    # its 1 - 1e-4 quantile (15 degrees of freedom)
+    chi2 = np.sum((fast_count - ref_count) ** 2 / (fast_count + ref_count))
+    assert chi2 < scipy.stats.chi2.isf(1e-4, df=15), (chi2, fast_count, ref_count)
 
 
 # ---------------------------------------------------------------------- in distribution
