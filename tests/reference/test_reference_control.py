@@ -121,8 +121,9 @@ def test_every_fast_run_is_a_reference_run_and_as_frequent(name):
     mdp, runs = corridor(), 300
     episodes = 1 if name == "double_q_learning" else 2
     kw = dict(episodes=episodes, alpha=0.5, epsilon=0.8, max_steps=100)
-    kw["initial"] = [0.3, -0.2, 0.0] if name == "actor_critic" else [[0.2, -0.1], [0.5, 0.8],
-                                                                      [0.0, 0.0]]  # fmt: skip
+    # initial values without ties (the critic's V for the actor-critic, Q for the others)
+    Q0, V0 = [[0.2, -0.1], [0.5, 0.8], [0.0, 0.0]], [0.3, -0.2, 0.0]
+    kw["initial"] = V0 if name == "actor_critic" else Q0
     reference, ref_returns = run_reference(name, mdp, runs=runs, rng=2, **kw)
     fast, result = run_fast(name, mdp, runs=runs, rng=1, **kw)
     outcomes, ref_index = distinct(np.hstack([reference, ref_returns]))
