@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import rlbook as rl
-from rlbook.episodes import Episodes
+from rlbook.engine.episodes import Episodes
 from rlbook.reference import td as ref
 
 
