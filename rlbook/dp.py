@@ -38,6 +38,7 @@ from rlbook._validation import (
     check_gamma,
     check_positive,
     check_rng,
+    seed_of,
     unknown_name,
 )
 from rlbook.mdp import FiniteMDP
@@ -624,7 +625,7 @@ def async_value_iteration(
     >>> mdp.to_grid(result.V)[0].tolist()
     [0.0, -1.0, -2.0, -3.0]
     """
-    seed = int(rng) if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) else None
+    seed = seed_of(rng)
     gen = check_rng(rng)
     gamma, tol, max_sweeps, V, m = _vi_setup(mdp, gamma, tol, max_sweeps, V0)
     if isinstance(order, str):

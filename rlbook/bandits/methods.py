@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from collections.abc import Callable
 from typing import Any
 
@@ -19,6 +18,7 @@ from rlbook._validation import (
     check_real,
     check_rng,
     check_runs,
+    seed_of,
 )
 from rlbook.bandits.problems import (
     PROBLEMS,
@@ -96,7 +96,7 @@ def _start(
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be None or a callable, got {progress!r}")
     steps, runs = check_count("steps", steps), check_runs(runs)
-    seed = int(rng) if isinstance(rng, numbers.Integral) and not isinstance(rng, bool) else None
+    seed = seed_of(rng)
     n = 1 if runs is None else runs
     return _Batch(problem, steps, runs, n, problem.k, np.arange(n), check_rng(rng), seed)
 
