@@ -28,10 +28,10 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse import csgraph
 from scipy.sparse import linalg as spla
 
 from rlbook import policy as _policy
+from rlbook._arrays import reachable
 from rlbook._validation import (
     RNGLike,
     check_count,
@@ -129,18 +129,12 @@ def _record(mdp: FiniteMDP, history: bool | None) -> bool:
 def _check_episodes_end(mdp: FiniteMDP, used: np.ndarray, what: str) -> None:
     """Raise unless a terminal state is reachable from every state through the pairs ``used``.
 
-    One breadth-first search backwards over the support of P, from a virtual source joined
-    to every terminal state: O(outcomes).
+    One breadth-first search backwards over the support of P from the terminal states.
     """
-    S, A = mdp.n_states, mdp.n_actions
-    edge = used[mdp.pair]
-    goals = np.flatnonzero(mdp.terminal)
-    rows = np.concatenate([mdp.next_state[edge], np.full(goals.size, S)])
-    cols = np.concatenate([mdp.pair[edge] // A, goals])
-    reverse = sp.csr_array((np.ones(rows.size), (rows, cols)), shape=(S + 1, S + 1))
-    reached = np.zeros(S + 1, bool)
-    reached[csgraph.breadth_first_order(reverse, S, return_predecessors=False)] = True
-    stuck = np.flatnonzero(~reached[:S])
+    edge = used[mdp.pair]  # backwards along the support of P, from the terminal states
+    reached = reachable(mdp.n_states, mdp.next_state[edge], mdp.pair[edge] // mdp.n_actions,
+                        np.flatnonzero(mdp.terminal))
+    stuck = np.flatnonzero(~reached)
     if stuck.size:
         raise ValueError(
             f"with gamma = 1 the values are undefined: no terminal state is reachable from "
@@ -154,12 +148,6 @@ def _check_policy(mdp: FiniteMDP, policy: object, gamma: float) -> np.ndarray:
     if gamma == 1.0:
         _check_episodes_end(mdp, pi.ravel() > 0, "under this policy")
     return pi
-
-
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array = np.array(array)
-    array.setflags(write=False)
-    return array
 
 
 # ---------------------------------------------------------------------- sweeps
@@ -192,9 +180,9 @@ def _iterate(sweep: Sweep, V: np.ndarray, tol: float, max_sweeps: int, record: b
 
 def _result(m: _Model, method: str, V, converged, delta, deltas, history, **extra) -> DPResult:
     return DPResult(
-        V=_frozen(V), Q=_frozen(_q(m, V)), iterations=len(deltas), converged=bool(converged),
-        delta=float(delta), deltas=_frozen(np.asarray(deltas, dtype=float)),
-        history=tuple(_frozen(v) for v in history), method=method, gamma=m.gamma, **extra,
+        V=np.array(V), Q=np.array(_q(m, V)), iterations=len(deltas), converged=bool(converged),
+        delta=float(delta), deltas=np.array(np.asarray(deltas, dtype=float)),
+        history=tuple(np.array(v) for v in history), method=method, gamma=m.gamma, **extra,
     )  # fmt: skip
 
 
@@ -390,7 +378,7 @@ def policy_evaluation(
     M, r_pi = _policy_operator(m, pi)
     sweep = _gauss_seidel(M, r_pi) if in_place else _jacobi(M, r_pi)
     outcome = _iterate(sweep, V, tol, max_sweeps, _record(mdp, history))
-    return _result(m, "policy_evaluation", *outcome, evaluated=_frozen(pi), atol=tol)
+    return _result(m, "policy_evaluation", *outcome, evaluated=np.array(pi), atol=tol)
 
 
 def exact_policy_evaluation(
@@ -436,7 +424,7 @@ def exact_policy_evaluation(
     V[live] = np.atleast_1d(spla.spsolve(system, r_pi[live]))
     residual = float(np.abs(r_pi + M @ V - V).max())
     return _result(m, "exact_policy_evaluation", V, True, residual, [], [],
-                   evaluated=_frozen(pi))  # fmt: skip
+                   evaluated=np.array(pi))  # fmt: skip
 
 
 def policy_iteration(
@@ -500,7 +488,7 @@ def policy_iteration(
             result = policy_evaluation(mdp, pi, tol=tol, gamma=gamma, V0=V, history=False)
         deltas.append(float(np.abs(result.V - V).max()))
         V = result.V
-        policies.append(_frozen(pi))
+        policies.append(np.array(pi))
         values.append(V)
         pi, stable = _improve(pi, result.Q, tol)
         if stable or not result.converged:

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from rlbook._arrays import readonly
 from rlbook._typing import Step
 from rlbook._validation import (
     PROB_TOL,
@@ -49,12 +50,6 @@ from rlbook._validation import (
 #: Largest number of entries (S * A * S) for which the dense view ``P`` may be built.
 DENSE_LIMIT = 50_000_000
 
-
-
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array)
-    array.setflags(write=False)
-    return array
 
 
 @dataclasses.dataclass(frozen=True, eq=False, repr=False)
@@ -268,19 +263,19 @@ class FiniteMDP:
         return cls(
             n_states=S,
             n_actions=A,
-            indptr=_frozen(indptr.astype(np.int64)),
-            next_state=_frozen(next_state),
-            prob=_frozen(prob),
-            reward=_frozen(reward),
-            terminal=_frozen(terminal),
-            initial=_frozen(initial),
+            indptr=readonly(np.ascontiguousarray(indptr.astype(np.int64))),
+            next_state=readonly(np.ascontiguousarray(next_state)),
+            prob=readonly(np.ascontiguousarray(prob)),
+            reward=readonly(np.ascontiguousarray(reward)),
+            terminal=readonly(np.ascontiguousarray(terminal)),
+            initial=readonly(np.ascontiguousarray(initial)),
             gamma=check_gamma(gamma),
-            allowed=_frozen(allowed),
-            reward_std=None if std is None or not std.any() else _frozen(std),
+            allowed=readonly(np.ascontiguousarray(allowed)),
+            reward_std=None if std is None or not std.any() else readonly(np.ascontiguousarray(std)),
             state_labels=labels,
             action_labels=actions,
             grid_shape=grid_shape,
-            grid_cells=None if cells is None else _frozen(cells),
+            grid_cells=None if cells is None else readonly(np.ascontiguousarray(cells)),
             name=str(name),
         )
 
@@ -496,20 +491,20 @@ class FiniteMDP:
         else:
             dist = initial
         dist = check_distribution("initial", dist, self.n_states, self.state_labels)
-        return dataclasses.replace(self, initial=_frozen(dist))
+        return dataclasses.replace(self, initial=readonly(np.ascontiguousarray(dist)))
 
     # ------------------------------------------------------------------ derived views
     @cached_property
     def pair(self) -> np.ndarray:
         """The pair index ``s * A + a`` of every outcome, shape (K,)."""
-        return _frozen(np.repeat(np.arange(self.n_states * self.n_actions), np.diff(self.indptr)))
+        return readonly(np.ascontiguousarray(np.repeat(np.arange(self.n_states * self.n_actions), np.diff(self.indptr))))
 
     @cached_property
     def R(self) -> np.ndarray:
         """Expected reward r(s, a) = sum over outcomes of p * r, shape (S, A)."""
         S, A = self.n_states, self.n_actions
         r = np.bincount(self.pair, weights=self.prob * self.reward, minlength=S * A)
-        return _frozen(r.reshape(S, A))
+        return readonly(np.ascontiguousarray(r.reshape(S, A)))
 
     @cached_property
     def P_sparse(self) -> sp.csr_array:
@@ -532,7 +527,7 @@ class FiniteMDP:
             )
         P = np.zeros((S * A, S))
         np.add.at(P, (self.pair, self.next_state), self.prob)
-        return _frozen(P.reshape(S, A, S))
+        return readonly(np.ascontiguousarray(P.reshape(S, A, S)))
 
     @cached_property
     def _cumulative(self) -> np.ndarray:

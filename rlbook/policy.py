@@ -291,10 +291,30 @@ def sample(policy: np.ndarray, s: np.ndarray, rng: RNGLike = None) -> np.ndarray
         rows = policy[s]
     else:  # one policy per run: pick row s[i] of policy[i]
         rows = np.take_along_axis(policy, s[..., None, None], axis=-2)[..., 0, :]
-    cum = np.cumsum(rows, axis=-1)
-    u = rng.random(s.shape + (1,)) * cum[..., -1:]
-    a = (u >= cum).sum(axis=-1)
-    return np.minimum(a, cum.shape[-1] - 1)
+    return sample_rows(rows, rng)
+
+
+def sample_rows(probs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """One draw from each row of probabilities: the first index whose cumulative sum exceeds u.
+
+    The one categorical sampler of the package: with u ~ U[0, sum of the row) drawn per row,
+    the index is the number of cumulative sums <= u (never past the last index).
+
+    Parameters
+    ----------
+    probs : ndarray, shape (..., A)
+        Non-negative weights; each row is normalised by its own sum.
+    rng : numpy.random.Generator
+        One uniform per row.
+
+    Returns
+    -------
+    ndarray of int, shape (...)
+        The index drawn from each row.
+    """
+    cum = np.cumsum(probs, axis=-1)
+    u = rng.random(cum.shape[:-1] + (1,)) * cum[..., -1:]
+    return np.minimum((u >= cum).sum(axis=-1), cum.shape[-1] - 1)
 
 
 def check_policy(env: DiscreteSimulator, policy: object, name: str = "policy") -> np.ndarray:

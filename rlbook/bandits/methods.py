@@ -154,13 +154,6 @@ def _argmax(Q: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return A
 
 
-def _sample(pi: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """One action per run drawn from its probabilities pi (runs, k)."""
-    cum = pi.cumsum(axis=1)
-    u = rng.random(pi.shape[0]) * cum[:, -1]
-    return np.minimum((u[:, None] >= cum).sum(axis=1), pi.shape[1] - 1)
-
-
 def _step_size(alpha: float | None) -> float | None:
     return None if alpha is None else check_interval("alpha", alpha, 0.0, 1.0, low_open=True)
 
@@ -272,7 +265,7 @@ def softmax(
         _update_values(Q, N, b.rows, A, R, alpha)
 
     params = {"tau": tau, "alpha": alpha, "initial": initial}
-    return _play(b, "softmax", params, lambda t: _sample(_policy.softmax(Q, tau), b.rng), learn,
+    return _play(b, "softmax", params, lambda t: _policy.sample_rows(_policy.softmax(Q, tau), b.rng), learn,
                  Q, progress)  # fmt: skip
 
 
@@ -374,7 +367,7 @@ def gradient_bandit(
 
     def select(t: int) -> np.ndarray:
         pi[...] = _policy.softmax(H)
-        return _sample(pi, b.rng)
+        return _policy.sample_rows(pi, b.rng)
 
     def learn(t: int, A: np.ndarray, R: np.ndarray) -> None:
         if baseline and t == 1:
@@ -436,7 +429,7 @@ def learning_automaton(
         pi[b.rows, A] += success - spread
 
     params = {"alpha": alpha, "beta": beta}
-    return _play(b, "learning_automaton", params, lambda t: _sample(pi, b.rng), learn, pi,
+    return _play(b, "learning_automaton", params, lambda t: _policy.sample_rows(pi, b.rng), learn, pi,
                  progress)  # fmt: skip
 
 

@@ -140,7 +140,7 @@ def action_mask(env: Any) -> np.ndarray | None:
     return None if allowed.all() else allowed
 
 
-def epsilon_greedy(
+def choose_epsilon_greedy(
     q: np.ndarray, mask: np.ndarray | None, epsilon: np.ndarray | float, rng: np.random.Generator
 ) -> np.ndarray:
     """A ~ epsilon-greedy over the action values ``q`` (runs, A) of every run's state.
@@ -171,7 +171,7 @@ def epsilon_greedy_actions(
     (S, A) mask of A(s), or None when all actions are allowed.
     """
     q = Table(np.ascontiguousarray(Q)).rows(s)
-    return epsilon_greedy(q, None if allowed is None else allowed[s], epsilon, rng)
+    return choose_epsilon_greedy(q, None if allowed is None else allowed[s], epsilon, rng)
 
 
 class Behaviour:
@@ -200,7 +200,7 @@ class Behaviour:
 
     def __call__(self, q: np.ndarray, s: np.ndarray, episode: np.ndarray) -> np.ndarray:
         """One epsilon-greedy action per row of ``q`` (n, A), the values of states ``s``."""
-        return epsilon_greedy(q, self.mask(s), epsilon_at(self.epsilon, episode), self.rng)
+        return choose_epsilon_greedy(q, self.mask(s), epsilon_at(self.epsilon, episode), self.rng)
 
 
 def max_value(q: np.ndarray, mask: np.ndarray | None) -> np.ndarray:

@@ -39,6 +39,39 @@ from rlbook.engine.learn import Table
 #: The kinds of eligibility trace (section 12.7; dutch: section 12.6).
 TRACES = ("accumulating", "replacing", "dutch")
 
+def bump(z: np.ndarray, trace: str, alpha: float, unit: float | np.ndarray = 1.0) -> np.ndarray:
+    """The trace of the pair (or state) just visited, from its decayed value ``z``.
+
+    The one trace-visit rule of the package (sections 12.2 and 12.7, eq. 12.11)::
+
+        accumulating:  z + 1        replacing:  1        dutch:  (1 - alpha) z + 1
+
+    ``unit`` is what "1" is in the units ``z`` is kept in (``1 / c`` for traces kept scaled
+    as z = c y, see :class:`TracedTable`).
+
+    Parameters
+    ----------
+    z : ndarray
+        The visited entries' traces, already decayed by gamma lam.
+    trace : {"accumulating", "replacing", "dutch"}
+        The kind of trace.
+    alpha : float
+        The step size (the dutch trace uses it).
+    unit : float or ndarray
+        The value of 1 in the units of ``z``.
+
+    Returns
+    -------
+    ndarray
+        The bumped traces.
+    """
+    if trace == "accumulating":
+        return z + unit
+    if trace == "replacing":
+        return np.broadcast_to(unit, np.shape(z)).astype(float)
+    return (1.0 - alpha) * z + unit
+
+
 def check_trace(trace: str) -> str:
     """One of TRACES, or a ValueError with a "did you mean"."""
     if trace not in TRACES:
@@ -103,12 +136,7 @@ class TracedTable(Table):
         """
         pair = self.index(s) * self.n_actions + a
         y = self.y.reshape(-1).take(pair)
-        if trace == "replacing":
-            y_new = 1.0 / self.c
-        elif trace == "accumulating":
-            y_new = y + 1.0 / self.c
-        else:
-            y_new = (1.0 - alpha) * y + 1.0 / self.c
+        y_new = bump(y, trace, alpha, unit=1.0 / self.c)
         self.T.reshape(-1)[pair] += (y - y_new) * self.P
         self.y.reshape(-1)[pair] = y_new
 

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
-import scipy.sparse as sp
 
+from rlbook._arrays import reachable
 from rlbook._typing import Step
 from rlbook._validation import check_rng
 
@@ -85,21 +85,11 @@ def transitions_to_outcomes(
 
 def _reachable(source, target, live, terminal, initial) -> np.ndarray:
     """States reachable from the support of ``initial`` (all states when it is None)."""
-    S = terminal.size
     if initial is None:
-        return np.ones(S, bool)
+        return np.ones(terminal.size, bool)
     edges = live & ~terminal[source]
-    graph = sp.csr_array((np.ones(edges.sum()), (source[edges], target[edges])), shape=(S, S))
     starts = np.flatnonzero(np.asarray(initial, dtype=float) > 0)
-    seen = np.zeros(S, bool)
-    seen[starts] = True
-    frontier = seen.copy()
-    while frontier.any():
-        new = (graph.T @ frontier.astype(float) > 0) & ~seen
-        seen |= new
-        frontier = new
-    return seen
-
+    return reachable(terminal.size, source[edges], target[edges], starts)
 
 def _grid_layout(env: Any, S: int) -> dict:
     shape = None

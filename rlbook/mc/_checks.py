@@ -133,7 +133,7 @@ def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray 
                              "control could not learn from it")  # fmt: skip
         n_allowed = mask.sum(axis=1)
 
-        def epsilon_greedy(Q, sim):
+        def soft_greedy(Q, sim):
             eps = _learn.epsilon_at(epsilon, sim.episode)
             pi = target_actions(Q, sim.run, sim.s, allowed)
             explore = rng.random(sim.s.shape) < eps
@@ -141,7 +141,7 @@ def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray 
             a = np.where(explore, uniform.argmax(axis=1), pi)
             return a, eps / n_allowed[sim.s] + (1 - eps) * (a == pi)
 
-        return epsilon_greedy
+        return soft_greedy
     b = mask / mask.sum(axis=1, keepdims=True) if behavior is None else _policy.check_policy(
         env, behavior, "behavior policy")
     check_soft(env, b, mask)

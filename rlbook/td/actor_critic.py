@@ -24,22 +24,6 @@ __all__ = ["ActorCriticResult", "actor_critic"]
 
 
 
-def _softmax_rows(h: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
-    """pi(a | s) proportional to exp(h[i, a]) over the allowed actions of each row (n, A)."""
-    if mask is not None:
-        h = np.where(mask, h, -np.inf)
-    e = np.exp(h - _policy.row_max(h))
-    return e / (e @ np.ones(h.shape[1]))[:, None]
-
-
-def _sample_rows(pi: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """One action per row of probabilities ``pi`` (n, A): the first whose cumulative sum
-    exceeds a uniform draw (one per row)."""
-    cum = np.cumsum(pi, axis=1)
-    u = rng.random(pi.shape[0]) * cum[:, -1]
-    return (cum[:, :-1] <= u[:, None]) @ np.ones(pi.shape[1] - 1, dtype=np.intp)
-
-
 def actor_critic(
     env: Any,
     *,
@@ -111,8 +95,8 @@ def actor_critic(
     allowed = _learn.action_mask(env)
     sim = s_.episodes_loop()
     while sim.running:
-        pi = _softmax_rows(H.rows(sim.s), None if allowed is None else allowed[sim.s])
-        a = _sample_rows(pi, rng)
+        pi = _policy.softmax(H.rows(sim.s), 1.0, None if allowed is None else allowed[sim.s])
+        a = _policy.sample_rows(pi, rng)
         t = sim.step(a)
         here, there = H.index(t.s), H.index(t.s_next)
         delta = t.r + gamma * ~t.terminated * v[there] - v[here]

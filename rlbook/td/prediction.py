@@ -27,22 +27,16 @@ from typing import Any
 
 import numpy as np
 
-from rlbook._validation import RNGLike, check_count, check_probability, unknown_name
+from rlbook._validation import RNGLike, check_count, check_probability
 from rlbook.engine.learn import check_alpha
 from rlbook.engine.prediction import PredictionLoop, apply_in_order, backward_sum, quiet
+from rlbook.engine.traces import bump, check_trace
 from rlbook.results import PredictionResult
-from rlbook.td.control import TRACES
 
 
 def _visit(z: np.ndarray, run: np.ndarray, s: np.ndarray, trace: str, alpha: float) -> None:
     """Add the visit of S to the (already decayed) traces z of every run, in place."""
-    if trace == "accumulating":
-        z[run, s] += 1.0
-    elif trace == "replacing":
-        z[run, s] = 1.0
-    else:  # dutch: z(S) <- (1 - alpha) z(S) + 1
-        z[run, s] = (1.0 - alpha) * z[run, s] + 1.0
-
+    z[run, s] = bump(z[run, s], trace, alpha)
 
 def prediction(
     env: Any,
@@ -123,8 +117,7 @@ def prediction(
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
                           max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
     alpha, lam = check_alpha(alpha), check_probability("lam", lam)
-    if trace not in TRACES:
-        raise unknown_name("trace", trace, TRACES)
+    trace = check_trace(trace)
     V, run, gamma = loop.V, loop.run, loop.gamma
     z = np.zeros_like(V) if lam > 0 else None
     step_to = np.zeros_like(V) if offline else V  # where the increments go
