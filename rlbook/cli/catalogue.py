@@ -82,6 +82,7 @@ _BINARY_SIZE = {"steps": 500, "runs": 2000, "env": "binary-a"}
 _LEARNING_SIZE = {"runs": 10}
 _PREDICTION = {"runs": 10, "episodes": 100, "env": "random-walk", "alpha": 0.1}
 
+# Laid out as a table (so ``fmt: skip``): an algorithm a line, read down the columns.
 _ALGORITHMS = (
     Algorithm("policy-evaluation", "dp", "policy_evaluation", "dp", policy="uniform"),
     Algorithm("exact-policy-evaluation", "dp", "exact_policy_evaluation", "dp", policy="uniform"),

@@ -14,9 +14,9 @@ import inspect
 import os
 import re
 import sys
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -27,7 +27,16 @@ from rlbook.cli import catalogue as algorithms
 
 #: Parameters the command line fills in itself rather than offering as options.
 FILLED_IN = {
-    "env", "mdp", "policy", "target", "behavior", "rng", "V0", "history", "problem", "progress",
+    "env",
+    "mdp",
+    "policy",
+    "target",
+    "behavior",
+    "rng",
+    "V0",
+    "history",
+    "problem",
+    "progress",
 }
 
 
@@ -36,7 +45,7 @@ class UsageError(ValueError):
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line on stderr, status 2
+    def error(self, message: str) -> NoReturn:  # one line on stderr, status 2
         match = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if match:
             choices = [c.strip(" '") for c in match.group(2).split(",")]
@@ -45,30 +54,27 @@ class _Parser(argparse.ArgumentParser):
 
 
 # ---------------------------------------------------------------------- options from signatures
-def _doc_parameters(function) -> dict[str, str]:
+def _doc_parameters(function: Callable[..., Any]) -> dict[str, str]:
     """The first sentence of each parameter's description in a numpydoc docstring."""
     doc = inspect.getdoc(function) or ""
     found: dict[str, str] = {}
     match = re.search(r"Parameters\n-+\n(.*?)(\n\n[A-Z][a-z]+\n-+|\Z)", doc, re.S)
     if not match:
         return found
-    name = None
+    entry: list[str] = []  # the names of the entry being read (``cmap, title : str``)
     for line in match.group(1).splitlines():
         if line and not line.startswith(" "):
-            names = line.split(":")[0]
-            name = None
-            for one in names.split(","):
-                found[one.strip()] = ""
-                name = name or []
-                name.append(one.strip())
-        elif name and line.strip():
-            for one in name:
+            entry = [one.strip() for one in line.split(":")[0].split(",")]
+            for one in entry:
+                found[one] = ""
+        elif entry and line.strip():
+            for one in entry:
                 if not found[one]:
                     found[one] = line.strip().split(". ")[0].rstrip(".")
     return found
 
 
-def _tuple_of_numbers(text: str) -> tuple:
+def _tuple_of_numbers(text: str) -> tuple[float, ...]:
     """Parse ``"0.3,0.4"`` (or ``"(0.3, 0.4)"``) into a tuple of numbers."""
     try:
         values = ast.literal_eval(text if "," in text else text + ",")
@@ -80,7 +86,7 @@ def _tuple_of_numbers(text: str) -> tuple:
     raise argparse.ArgumentTypeError(f"expected numbers separated by commas, got {text!r}")
 
 
-def _option_type(parameter: inspect.Parameter):
+def _option_type(parameter: inspect.Parameter) -> Callable[[str], Any] | None:
     default = parameter.default
     if isinstance(default, bool):
         return bool
@@ -98,8 +104,8 @@ def _option_type(parameter: inspect.Parameter):
 
 
 def add_signature_options(
-    parser: argparse.ArgumentParser,
-    function,
+    parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+    function: Callable[..., Any],
     *,
     defaults: Mapping[str, Any] | None = None,
     prefix: str = "",
@@ -109,8 +115,8 @@ def add_signature_options(
 
     Parameters
     ----------
-    parser : argparse.ArgumentParser
-        The parser to add the options to.
+    parser : argparse.ArgumentParser or argument group
+        The parser (or one of its groups) to add the options to.
     function : callable
         The algorithm or problem builder; its bool, int, float, str and tuple-of-numbers
         keyword parameters become options (except ``FILLED_IN``), each helped by the first
@@ -145,12 +151,12 @@ def add_signature_options(
         text = help_text.get(name) or name
         if kind is bool:
             action: Any = argparse.BooleanOptionalAction
-            parser.add_argument(flag, dest=prefix + name, action=action, default=default,
-                                help=text)  # fmt: skip
+            parser.add_argument(flag, dest=prefix + name, action=action, default=default, help=text)
         else:
             metavar = "X,Y,..." if kind is _tuple_of_numbers else name.upper()
-            parser.add_argument(flag, dest=prefix + name, type=kind, default=default,
-                                help=text, metavar=metavar)  # fmt: skip
+            parser.add_argument(
+                flag, dest=prefix + name, type=kind, default=default, help=text, metavar=metavar
+            )
         added.append(name)
     return added
 
@@ -258,12 +264,19 @@ def _algorithm_parser(
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     default_env = algorithm.defaults.get("env")
-    parser.add_argument("--env", required=default_env is None, default=default_env,
-                        help="the problem: rlbook list envs")  # fmt: skip
     parser.add_argument(
-        "--env-opt", action="append", default=[], metavar="KEY=VALUE",
+        "--env",
+        required=default_env is None,
+        default=default_env,
+        help="the problem: rlbook list envs",
+    )
+    parser.add_argument(
+        "--env-opt",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
         help="an option of the problem, e.g. --env-opt ph=0.25 (repeatable)",
-    )  # fmt: skip
+    )
     taken = add_signature_options(parser, function, defaults=algorithm.defaults)
     if "rng" in inspect.signature(function).parameters:
         parser.add_argument("--seed", type=int, default=0, help="seed of the random generator")
@@ -272,21 +285,31 @@ def _algorithm_parser(
     _add_progress_option(parser)
     if env is not None:
         group = parser.add_argument_group(f"options of {env}")
-        add_signature_options(group, algorithm.problems.function(env), prefix=ENV_PREFIX,
-                              skip={*taken, "seed", "json", "plot", "env", "progress"})  # fmt: skip
+        add_signature_options(
+            group,
+            algorithm.problems.function(env),
+            prefix=ENV_PREFIX,
+            skip={*taken, "seed", "json", "plot", "env", "progress"},
+        )
     return parser
 
 
-def _call(algorithm: algorithms.Algorithm, options: argparse.Namespace, progress: _Progress):
+def _call(
+    algorithm: algorithms.Algorithm, options: argparse.Namespace, progress: _Progress
+) -> tuple[Any, Any, dict[str, Any], tuple[np.ndarray, ...]]:
+    """Build the problem and run the algorithm: (problem, result, its kwargs, its policies)."""
     function = algorithm.load()
     env_kwargs = _env_options(options.env_opt)
     for key, value in vars(options).items():
         if key.startswith(ENV_PREFIX) and value is not None:
-            env_kwargs.setdefault(key[len(ENV_PREFIX):], value)
+            env_kwargs.setdefault(key[len(ENV_PREFIX) :], value)
     problem = algorithm.problems.make(options.env, **env_kwargs)
     params = inspect.signature(function).parameters
-    kwargs = {k: v for k, v in vars(options).items()
-              if k in params and k not in FILLED_IN and v is not None}  # fmt: skip
+    kwargs = {
+        k: v
+        for k, v in vars(options).items()
+        if k in params and k not in FILLED_IN and v is not None
+    }
     if "rng" in params:
         kwargs["rng"] = options.seed
     if "progress" in params:
@@ -303,7 +326,7 @@ def _call(algorithm: algorithms.Algorithm, options: argparse.Namespace, progress
         progress.close()
 
 
-def _policies(which: str | None, mdp: Any) -> tuple:
+def _policies(which: str | None, mdp: Any) -> tuple[np.ndarray, ...]:
     """The policies passed to a method that evaluates one (``Algorithm.policy``)."""
     from rlbook import dp
     from rlbook import policy as pol
@@ -319,7 +342,7 @@ def _policies(which: str | None, mdp: Any) -> tuple:
     raise ValueError(f"unknown policy choice {which!r} in the algorithm catalogue")
 
 
-def _cmd_algorithm(args, kind: str | None) -> int:
+def _cmd_algorithm(args: argparse.Namespace, kind: str | None) -> int:
     from rlbook.cli.report import Run, report
 
     algorithm = algorithms.get(args.algorithm, kind)
@@ -333,13 +356,14 @@ def _cmd_algorithm(args, kind: str | None) -> int:
     progress = _Progress(algorithm.name, unit, enabled=options.show_progress)
     problem, result, kwargs, policies = _call(algorithm, options, progress)
     evaluated = policies[0] if policies else None
-    run = Run(algorithm, options.env, problem, result, kwargs, options.json, options.plot,
-              evaluated)  # fmt: skip
+    run = Run(
+        algorithm, options.env, problem, result, kwargs, options.json, options.plot, evaluated
+    )
     report(run)
     return 0
 
 
-def _cmd_figures(args) -> int:
+def _cmd_figures(args: argparse.Namespace) -> int:
     from rlbook import figures
 
     declared = figures.registry()

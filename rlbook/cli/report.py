@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from rlbook.cli.catalogue import Algorithm
 from rlbook.results import (
     ActorCriticResult,
     BanditResult,
@@ -30,19 +31,37 @@ TAIL = 0.1
 
 @dataclasses.dataclass(frozen=True)
 class Run:
-    """One call of an algorithm from the command line, and what to do with its result."""
+    """One call of an algorithm from the command line, and what to do with its result.
 
-    algorithm: Any
+    Attributes
+    ----------
+    algorithm : Algorithm
+        The catalogue entry that was run.
+    env : str
+        The problem's name.
+    problem : FiniteMDP or Bandit
+        The problem it was run on.
+    result : one of the types of :mod:`rlbook.results`
+        What the algorithm returned.
+    kwargs : dict
+        The keyword arguments it was called with.
+    json_path, plot_path : str or None
+        Where to write the JSON summary and the picture, if asked.
+    evaluated : ndarray or None
+        The policy a prediction method evaluated (the random policy when None).
+    """
+
+    algorithm: Algorithm
     env: str
     problem: Any
     result: Any
-    kwargs: dict
+    kwargs: dict[str, Any]
     json_path: str | None = None
     plot_path: str | None = None
-    evaluated: Any = None
+    evaluated: np.ndarray | None = None
 
     @property
-    def parameters(self) -> dict:
+    def parameters(self) -> dict[str, Any]:
         """The keyword arguments as plain JSON values (the rng is reported as the seed)."""
         return {k: _plain(v) for k, v in self.kwargs.items() if k not in ("rng", "progress")}
 
@@ -55,12 +74,26 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _write_json(path: str, payload: dict) -> None:
+def _write_json(path: str, payload: dict[str, Any]) -> None:
     Path(path).write_text(json.dumps(payload, indent=1) + "\n")
 
 
 def tail_mean(values: np.ndarray, level_z: float = 1.959964) -> tuple[float, float]:
-    """Mean over the last 10% of axis -1 per run, then mean and 95% half-width over runs."""
+    """Mean over the last 10% of axis -1 per run, then mean and 95% half-width over runs.
+
+    Parameters
+    ----------
+    values : array, shape (runs, steps) or (steps,)
+        One curve per run (rewards per step, returns per episode).
+    level_z : float
+        The normal quantile of the interval (1.96 for 95%).
+
+    Returns
+    -------
+    mean, half_width : float
+        The mean over runs of each run's tail mean, and the interval's half-width (0 for
+        a single run).
+    """
     values = np.atleast_2d(np.asarray(values, dtype=float))
     start = int(np.floor(values.shape[-1] * (1 - TAIL)))
     per_run = values[..., start:].mean(axis=-1)
@@ -68,9 +101,20 @@ def tail_mean(values: np.ndarray, level_z: float = 1.959964) -> tuple[float, flo
     return float(per_run.mean()), float(half)
 
 
+def _digits(V: np.ndarray) -> int:
+    """Decimals to print values with: 2 below 10 in size, else 1."""
+    return 2 if np.abs(V).max() < 10 else 1
+
+
 # ---------------------------------------------------------------------- dynamic programming
 def report_dp(run: Run) -> None:
-    """Print the value table and greedy policy of a DP solve; save JSON and a picture."""
+    """Print the value table and greedy policy of a DP solve; save JSON and a picture.
+
+    Parameters
+    ----------
+    run : Run
+        A call whose result is a :class:`rlbook.results.DPResult`.
+    """
     from rlbook.render import format_policy, format_values
 
     mdp, result = run.problem, run.result
@@ -83,26 +127,29 @@ def report_dp(run: Run) -> None:
         f"(last change {result.delta:.3g})"
     )
     print("\nState values:")
-    print(format_values(mdp, result.V, digits=2 if np.abs(result.V).max() < 10 else 1))
+    print(format_values(mdp, result.V, digits=_digits(result.V)))
     print("\nGreedy policy:")
     print(format_policy(mdp, result.policy))
     if run.json_path:
-        _write_json(run.json_path, {
-            "algorithm": run.algorithm.name,
-            "env": run.env,
-            "parameters": run.parameters,
-            "iterations": int(result.iterations),
-            "converged": bool(result.converged),
-            "state_labels": [str(label) for label in mdp.state_labels],
-            "action_labels": list(mdp.action_labels),
-            "V": result.V.tolist(),
-            "policy": result.policy.tolist(),
-        })  # fmt: skip
+        _write_json(
+            run.json_path,
+            {
+                "algorithm": run.algorithm.name,
+                "env": run.env,
+                "parameters": run.parameters,
+                "iterations": int(result.iterations),
+                "converged": bool(result.converged),
+                "state_labels": [str(label) for label in mdp.state_labels],
+                "action_labels": list(mdp.action_labels),
+                "V": result.V.tolist(),
+                "policy": result.policy.tolist(),
+            },
+        )
     if run.plot_path:
-        _plot_dp(run)
+        _plot_dp(run, run.plot_path)
 
 
-def _plot_dp(run: Run) -> None:
+def _plot_dp(run: Run, path: str) -> None:
     from matplotlib.figure import Figure
 
     from rlbook import plot
@@ -120,12 +167,18 @@ def _plot_dp(run: Run) -> None:
         ax.set_xlabel("state index")
         ax.set_ylabel("value")
     fig.suptitle(f"{run.algorithm.name} on {run.env}")
-    fig.savefig(run.plot_path, dpi=110)
+    fig.savefig(path, dpi=110)
 
 
 # ---------------------------------------------------------------------- bandits
 def report_bandit(run: Run) -> None:
-    """Print average reward and % optimal over the last 10% of steps with 95% intervals."""
+    """Print average reward and % optimal over the last 10% of steps with 95% intervals.
+
+    Parameters
+    ----------
+    run : Run
+        A call whose result is a :class:`rlbook.results.BanditResult`.
+    """
     result = run.result
     rewards = np.atleast_2d(result.rewards)
     optimal = np.atleast_2d(result.optimal).astype(float)
@@ -138,23 +191,28 @@ def report_bandit(run: Run) -> None:
     print(f"  average reward   {reward:8.3f} ± {reward_half:.3f}")
     print(f"  % optimal action {100 * best:8.1f} ± {100 * best_half:.1f}")
     if run.json_path:
-        _write_json(run.json_path, {
-            "algorithm": run.algorithm.name,
-            "env": run.env,
-            "parameters": run.parameters,
-            "summary": {
-                "average_reward": reward, "average_reward_ci95": reward_half,
-                "optimal_fraction": best, "optimal_fraction_ci95": best_half,
-                "over_last_steps": steps - int(np.floor(steps * (1 - TAIL))),
+        _write_json(
+            run.json_path,
+            {
+                "algorithm": run.algorithm.name,
+                "env": run.env,
+                "parameters": run.parameters,
+                "summary": {
+                    "average_reward": reward,
+                    "average_reward_ci95": reward_half,
+                    "optimal_fraction": best,
+                    "optimal_fraction_ci95": best_half,
+                    "over_last_steps": steps - int(np.floor(steps * (1 - TAIL))),
+                },
+                "average_reward": rewards.mean(axis=0).tolist(),
+                "optimal_fraction": optimal.mean(axis=0).tolist(),
             },
-            "average_reward": rewards.mean(axis=0).tolist(),
-            "optimal_fraction": optimal.mean(axis=0).tolist(),
-        })  # fmt: skip
+        )
     if run.plot_path:
-        _plot_bandit(run, rewards, optimal)
+        _plot_bandit(run, run.plot_path, rewards, optimal)
 
 
-def _plot_bandit(run: Run, rewards: np.ndarray, optimal: np.ndarray) -> None:
+def _plot_bandit(run: Run, path: str, rewards: np.ndarray, optimal: np.ndarray) -> None:
     from matplotlib.figure import Figure
 
     from rlbook import plot
@@ -167,81 +225,116 @@ def _plot_bandit(run: Run, rewards: np.ndarray, optimal: np.ndarray) -> None:
     bottom.set_ylabel("% Optimal action")
     bottom.set_xlabel("Steps")
     fig.suptitle(f"{run.algorithm.name} on {run.env}, {rewards.shape[0]} runs (95% band)")
-    fig.savefig(run.plot_path, dpi=110)
-
-
+    fig.savefig(path, dpi=110)
 
 
 # ---------------------------------------------------------------------- learning
 def report_learning(run: Run) -> None:
-    """Summarise a learning run: returns and lengths over the last 10% of episodes, then the
-    greedy policy with its values (control) or the values and their error (prediction)."""
-    from rlbook.render import format_policy, format_values
+    """Summarise a learning run: returns and lengths over the last 10% of episodes.
 
-    mdp, result = run.problem, run.result
+    Then the greedy policy and its values (control), the actor's policy and the critic's
+    values (actor-critic), or the values and their error against the exact v_pi (prediction).
+
+    Parameters
+    ----------
+    run : Run
+        A call whose result is a :class:`rlbook.results.ControlResult`,
+        :class:`rlbook.results.ActorCriticResult` or :class:`rlbook.results.PredictionResult`.
+    """
+    result = run.result
     returns = np.atleast_2d(result.returns)
     lengths = np.atleast_2d(result.lengths).astype(float)
     runs, episodes = returns.shape
     ret, ret_half = tail_mean(returns)
     length, length_half = tail_mean(lengths)
-    shown = ", ".join(f"{k}={v}" for k, v in run.parameters.items()
-                      if k not in ("runs", "episodes"))  # fmt: skip
-    print(f"{run.algorithm.name} on {run.env} ({shown}): {runs} runs x {episodes} episodes, "
-          f"{int(lengths.sum()):,} steps")  # fmt: skip
+    shown = ", ".join(
+        f"{k}={v}" for k, v in run.parameters.items() if k not in ("runs", "episodes")
+    )
+    print(
+        f"{run.algorithm.name} on {run.env} ({shown}): {runs} runs x {episodes} episodes, "
+        f"{int(lengths.sum()):,} steps"
+    )
     print(f"over the last {TAIL:.0%} of episodes (95% interval over runs):")
     print(f"  return          {ret:9.3f} ± {ret_half:.3f}")
     print(f"  episode length  {length:9.2f} ± {length_half:.2f}")
     payload: dict[str, Any] = {
-        "algorithm": run.algorithm.name, "env": run.env, "parameters": run.parameters,
-        "summary": {"return": ret, "return_ci95": ret_half,
-                    "length": length, "length_ci95": length_half},
-        "returns": returns.mean(axis=0).tolist(), "lengths": lengths.mean(axis=0).tolist(),
-    }  # fmt: skip
-    digits = 2
+        "algorithm": run.algorithm.name,
+        "env": run.env,
+        "parameters": run.parameters,
+        "summary": {
+            "return": ret,
+            "return_ci95": ret_half,
+            "length": length,
+            "length_ci95": length_half,
+        },
+        "returns": returns.mean(axis=0).tolist(),
+        "lengths": lengths.mean(axis=0).tolist(),
+    }
     if isinstance(result, ControlResult):
-        from rlbook.policy import greedy
-
-        Q = result.Q if np.ndim(result.Q) == 2 else result.Q.mean(axis=0)
-
-        V = np.where(mdp.allowed, Q, -np.inf).max(axis=-1)
-        V = np.where(mdp.terminal, 0.0, V)
-        policy = greedy(Q, mdp.allowed)
-        digits = 2 if np.abs(V).max() < 10 else 1
-        print(f"\nGreedy policy of Q (mean over {runs} runs):")
-        print(format_policy(mdp, policy))
-        print("\nIts values max_a Q(s, a):")
-        print(format_values(mdp, V, digits=digits))
-        payload.update(V=V.tolist(), policy=policy.tolist())
-    elif isinstance(result, ActorCriticResult):  # a softmax actor and a state-value critic
-        pi = result.policy if np.ndim(result.policy) == 2 else result.policy.mean(axis=0)
-        V = np.where(mdp.terminal, 0.0, np.atleast_2d(result.V).mean(axis=0))
-        print(f"\nMost probable actions of the actor (policy averaged over {runs} runs):")
-        print(format_policy(mdp, pi))
-        print("\nThe critic's values V(s):")
-        print(format_values(mdp, V, digits=2 if np.abs(V).max() < 10 else 1))
-        payload.update(V=V.tolist(), policy=pi.tolist())
+        payload.update(_greedy_of_q(run, result, runs))
+    elif isinstance(result, ActorCriticResult):
+        payload.update(_actor_and_critic(run, result, runs))
     else:
-        from rlbook import dp
-        from rlbook import policy as pol
-
-        V = np.atleast_2d(result.V).mean(axis=0)
-        target = pol.uniform(mdp) if run.evaluated is None else run.evaluated
-        which = "random" if run.evaluated is None or np.allclose(target, pol.uniform(mdp)) \
-            else "target"
-        exact = dp.exact_policy_evaluation(mdp, target).V
-        live = ~mdp.terminal
-        error = float(np.sqrt(np.mean((V - exact)[live] ** 2)))
-        print(f"\nEstimated values of the {which} policy (mean over {runs} runs), "
-              f"RMS error {error:.4f} against the exact v_pi:")  # fmt: skip
-        print(format_values(mdp, V, digits=digits))
-        payload.update(V=V.tolist(), v_pi=exact.tolist(), rms_error=error)
+        payload.update(_estimated_values(run, result, runs))
     if run.json_path:
         _write_json(run.json_path, payload)
     if run.plot_path:
-        _plot_learning(run, returns)
+        _plot_learning(run, run.plot_path, returns)
 
 
-def _plot_learning(run: Run, returns: np.ndarray) -> None:
+def _greedy_of_q(run: Run, result: ControlResult, runs: int) -> dict[str, Any]:
+    """Print the greedy policy of Q averaged over runs, and its values."""
+    from rlbook.policy import greedy
+    from rlbook.render import format_policy, format_values
+
+    mdp = run.problem
+    Q = result.Q if np.ndim(result.Q) == 2 else result.Q.mean(axis=0)
+    V = np.where(mdp.allowed, Q, -np.inf).max(axis=-1)
+    V = np.where(mdp.terminal, 0.0, V)
+    policy = greedy(Q, mdp.allowed)
+    print(f"\nGreedy policy of Q (mean over {runs} runs):")
+    print(format_policy(mdp, policy))
+    print("\nIts values max_a Q(s, a):")
+    print(format_values(mdp, V, digits=_digits(V)))
+    return {"V": V.tolist(), "policy": policy.tolist()}
+
+
+def _actor_and_critic(run: Run, result: ActorCriticResult, runs: int) -> dict[str, Any]:
+    """Print the softmax actor's most probable actions and the critic's state values."""
+    from rlbook.render import format_policy, format_values
+
+    mdp = run.problem
+    pi = result.policy if np.ndim(result.policy) == 2 else result.policy.mean(axis=0)
+    V = np.where(mdp.terminal, 0.0, np.atleast_2d(result.V).mean(axis=0))
+    print(f"\nMost probable actions of the actor (policy averaged over {runs} runs):")
+    print(format_policy(mdp, pi))
+    print("\nThe critic's values V(s):")
+    print(format_values(mdp, V, digits=_digits(V)))
+    return {"V": V.tolist(), "policy": pi.tolist()}
+
+
+def _estimated_values(run: Run, result: PredictionResult, runs: int) -> dict[str, Any]:
+    """Print the estimated values and their RMS error against the exact v_pi of DP."""
+    from rlbook import dp
+    from rlbook import policy as pol
+    from rlbook.render import format_values
+
+    mdp = run.problem
+    V = np.atleast_2d(result.V).mean(axis=0)
+    uniform = pol.uniform(mdp)
+    target = uniform if run.evaluated is None else run.evaluated
+    which = "random" if np.allclose(target, uniform) else "target"
+    exact = dp.exact_policy_evaluation(mdp, target).V
+    error = float(np.sqrt(np.mean((V - exact)[~mdp.terminal] ** 2)))
+    print(
+        f"\nEstimated values of the {which} policy (mean over {runs} runs), "
+        f"RMS error {error:.4f} against the exact v_pi:"
+    )
+    print(format_values(mdp, V, digits=2))
+    return {"V": V.tolist(), "v_pi": exact.tolist(), "rms_error": error}
+
+
+def _plot_learning(run: Run, path: str, returns: np.ndarray) -> None:
     from matplotlib.figure import Figure
 
     from rlbook import plot
@@ -252,7 +345,7 @@ def _plot_learning(run: Run, returns: np.ndarray) -> None:
     ax.set_xlabel("Episodes")
     ax.set_ylabel("Sum of rewards during episode")
     fig.suptitle(f"{run.algorithm.name} on {run.env}, {returns.shape[0]} runs (95% band)")
-    fig.savefig(run.plot_path, dpi=110)
+    fig.savefig(path, dpi=110)
 
 
 #: The report of each type of result, tried in order (a subclass is reported as its base).
