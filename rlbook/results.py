@@ -425,8 +425,8 @@ class ActorCriticResult(Result):
         The function's name.
     params : dict
         Its hyperparameters.
-    H : ndarray, shape (runs, S, A) or (S, A)
-        The actor's action preferences after the last episode.
+    theta : ndarray, shape (runs, S, A) or (S, A)
+        The actor's action preferences theta(s, a) after the last episode.
     V : ndarray, shape (runs, S) or (S,)
         The critic's state values after the last episode.
     returns, lengths : ndarray, shape (runs, episodes) or (episodes,)
@@ -441,7 +441,7 @@ class ActorCriticResult(Result):
 
     method: str
     params: dict
-    H: np.ndarray
+    theta: np.ndarray
     V: np.ndarray
     returns: np.ndarray
     lengths: np.ndarray
@@ -452,7 +452,7 @@ class ActorCriticResult(Result):
     @property
     def policy(self) -> np.ndarray:
         """The actor's softmax policy pi(a | s) over A(s): shape (runs, S, A) or (S, A)."""
-        return _policy.softmax(self.H, 1.0, self.allowed)
+        return _policy.softmax(self.theta, 1.0, self.allowed)
 
     def summary(self) -> str:
         """The shapes of the actor and critic, and the recent mean return.
@@ -462,4 +462,4 @@ class ActorCriticResult(Result):
         str
             The repr's description.
         """
-        return f"H {self.H.shape}, V {self.V.shape}, {_tail_mean(self.returns)}"
+        return f"theta {self.theta.shape}, V {self.V.shape}, {_tail_mean(self.returns)}"

@@ -18,7 +18,9 @@ CONTROL = {
     "double_q_learning": rl.td.double_q_learning,
     "n_step_sarsa": lambda env, **kw: rl.td.n_step_sarsa(env, n=3, **kw),
     "q_lambda": lambda env, **kw: rl.td.q_lambda(env, lam=0.8, **kw),
-    "actor_critic": lambda env, epsilon=None, **kw: rl.td.actor_critic(env, **kw),
+    "actor_critic": lambda env, epsilon=None, alpha=0.1, **kw: rl.td.actor_critic(
+        env, alpha_theta=alpha, **kw
+    ),
 }
 
 
@@ -91,11 +93,11 @@ def test_q_learning_finds_an_optimal_policy_on_slippery_frozen_lake():
 def test_actor_critic_learns_the_shortest_paths_of_the_gridworld():
     grid = rl.envs.make("gridworld")
     v_star = rl.dp.value_iteration(grid).V
-    result = rl.td.actor_critic(grid, episodes=400, alpha=0.2, beta=0.5, runs=16, rng=0)
+    result = rl.td.actor_critic(grid, episodes=400, alpha_theta=0.2, alpha_w=0.5, runs=16, rng=0)
     # from a uniformly random start the shortest paths take 2.1 steps on average
     assert result.lengths[:, :5].mean() > 10 and result.lengths[:, -50:].mean() < 2.3
     # the preferred action of every state is optimal, and the critic is close to v*
-    greedy = rl.policy.greedy(result.H)
+    greedy = rl.policy.greedy(result.theta)
     for pi in greedy:
         np.testing.assert_allclose(rl.dp.exact_policy_evaluation(grid, pi).V, v_star, atol=1e-9)
     assert np.abs(result.V - v_star)[:, ~grid.terminal].mean() < 0.5
@@ -202,10 +204,10 @@ def test_q_lambda_cuts_the_traces_after_an_exploratory_action():
 
 def test_actor_critic_with_one_action_is_td0():
     mdp = chain()
-    result = rl.td.actor_critic(mdp, episodes=20, alpha=0.3, beta=0.2, runs=2, rng=0)
+    result = rl.td.actor_critic(mdp, episodes=20, alpha_theta=0.3, alpha_w=0.2, runs=2, rng=0)
     td0 = rl.td.prediction(mdp, np.ones((6, 1)), episodes=20, alpha=0.2, runs=2, rng=0)
     np.testing.assert_allclose(result.V, td0.V, rtol=1e-12)
-    np.testing.assert_array_equal(result.H, 0.0)  # 1{a = A} - pi(a | S) = 0
+    np.testing.assert_array_equal(result.theta, 0.0)  # 1{a = A} - pi(a | S) = 0
 
 
 @pytest.mark.parametrize("trace", TRACES)
@@ -327,7 +329,7 @@ def test_same_seed_same_result_and_other_seeds_differ(name):
     method = CONTROL[name]
     kw = dict(episodes=20, alpha=0.5, epsilon=0.1, runs=3, max_steps=200)
     a, b = method(cliff, rng=5, **kw), method(cliff, rng=np.random.default_rng(5), **kw)
-    values = "H" if name == "actor_critic" else "Q"
+    values = "theta" if name == "actor_critic" else "Q"
     np.testing.assert_array_equal(getattr(a, values), getattr(b, values))
     np.testing.assert_array_equal(a.returns, b.returns)
     assert a.seed == 5 and b.seed is None
@@ -341,7 +343,7 @@ def test_shapes_with_and_without_a_runs_axis(name):
     method = CONTROL[name]
     one = method(grid, episodes=5, alpha=0.5, epsilon=0.1, rng=0)
     many = method(grid, episodes=5, alpha=0.5, epsilon=0.1, runs=3, rng=0)
-    values = "H" if name == "actor_critic" else "Q"
+    values = "theta" if name == "actor_critic" else "Q"
     assert getattr(one, values).shape == (16, 4) and getattr(many, values).shape == (3, 16, 4)
     assert one.returns.shape == one.lengths.shape == one.truncated.shape == (5,)
     assert many.returns.shape == (3, 5) and many.V.shape == (3, 16)
@@ -360,7 +362,7 @@ def test_max_steps_truncates_episodes_that_would_not_end(name):
     assert result.lengths.max() == 25
     assert np.all(result.lengths[result.truncated] == 25)  # (an episode may also end at 25)
     assert result.truncated.mean() > 0.8
-    values = result.H if name == "actor_critic" else result.Q
+    values = result.theta if name == "actor_critic" else result.Q
     assert np.all(np.isfinite(values)) and np.all(np.isfinite(result.returns))
 
 
@@ -417,10 +419,10 @@ def test_bad_n_beta_and_schedules():
         rl.td.n_step_sarsa(grid, episodes=2, n=0)
     with pytest.raises(TypeError, match=r"n must be an integer, got 2.5"):
         rl.td.n_step_sarsa(grid, episodes=2, n=2.5)
-    with pytest.raises(ValueError, match=r"beta must be in \(0, 1\], got 0"):
-        rl.td.actor_critic(grid, episodes=2, beta=0.0)
-    with pytest.raises(ValueError, match=r"alpha must be in \(0, 1\], got 2"):
-        rl.td.actor_critic(grid, episodes=2, alpha=2.0)
+    with pytest.raises(ValueError, match=r"alpha_w must be in \(0, 1\], got 0"):
+        rl.td.actor_critic(grid, episodes=2, alpha_w=0.0)
+    with pytest.raises(ValueError, match=r"alpha_theta must be in \(0, 1\], got 2"):
+        rl.td.actor_critic(grid, episodes=2, alpha_theta=2.0)
     with pytest.raises(ValueError, match=r"the epsilon schedule gave .* outside \[0, 1\]"):
         rl.td.q_learning(grid, episodes=2, epsilon=lambda k: 2.0 + 0 * k)
     with pytest.raises(ValueError, match=r"initial must be a number or an array of shape"):

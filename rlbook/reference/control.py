@@ -648,8 +648,8 @@ def actor_critic(
     mdp: FiniteMDP,
     *,
     episodes: int,
-    alpha: float,
-    beta: float,
+    alpha_theta: float,
+    alpha_w: float,
     gamma: float | None = None,
     initial: float | np.ndarray = 0.0,
     max_steps: int = MAX_STEPS,
@@ -661,12 +661,11 @@ def actor_critic(
     at 0; the critic is a table V (the book's w). With A ~ pi(. | S),
 
         delta = R + gamma V(S') - V(S)
-        V(S) <- V(S) + beta delta                                    (the critic)
-        theta(S, a) <- theta(S, a) + alpha delta (1{a = A} - pi(a | S))   (the actor)
+        V(S) <- V(S) + alpha_w delta                                 (the critic)
+        theta(S, a) <- theta(S, a) + alpha_theta delta (1{a = A} - pi(a | S))   (the actor)
 
     where 1{a = A} - pi(a | S) is the gradient of ln pi(A | S, theta) in theta(S, .). As in
-    ``rl.td.actor_critic``, ``alpha`` is the actor's step size (the book's alpha^theta),
-    ``beta`` the critic's (alpha^w), and the actor's step has no factor I = gamma^t.
+    ``rl.td.actor_critic``, the actor's step has no factor I = gamma^t.
 
     Parameters
     ----------
@@ -674,10 +673,10 @@ def actor_critic(
         The task.
     episodes : int
         How many episodes to play.
-    alpha : float
-        The actor's step size.
-    beta : float
-        The critic's step size.
+    alpha_theta : float
+        The actor's step size alpha^theta.
+    alpha_w : float
+        The critic's step size alpha^w.
     gamma : float, optional
         Discount; the MDP's own by default.
     initial : float or ndarray of shape (S,)
@@ -708,10 +707,10 @@ def actor_critic(
             a = int(rng.choice(mdp.n_actions, p=pi))
             s_next, r, terminated = mdp.step(s, a, rng)
             delta = r + (0.0 if terminated else gamma * V[s_next]) - V[s]
-            V[s] += beta * delta
+            V[s] += alpha_w * delta
             grad_ln_pi = -pi
             grad_ln_pi[a] += 1.0
-            theta[s] += alpha * delta * grad_ln_pi
+            theta[s] += alpha_theta * delta * grad_ln_pi
             returns[episode] += r
             if terminated:
                 break

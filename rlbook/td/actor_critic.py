@@ -28,8 +28,8 @@ def actor_critic(
     env: Any,
     *,
     episodes: int = 500,
-    alpha: float = 0.1,
-    beta: float = 0.1,
+    alpha_theta: float = 0.1,
+    alpha_w: float = 0.1,
     gamma: float | None = None,
     initial: float | np.ndarray = 0.0,
     max_steps: int | None = None,
@@ -38,17 +38,16 @@ def actor_critic(
 ) -> ActorCriticResult:
     """One-step actor-critic, tabular (section 13.5; 1st edition, section 6.6).
 
-    With A ~ pi(. | S) = softmax of the preferences H(S, .) over A(S), every step
+    With A ~ pi(. | S) = softmax of the preferences theta(S, .) over A(S), every step
 
         delta = R + gamma V(S') - V(S)                    (V(S') = 0 if S' is terminal)
-        V(S) <- V(S) + beta delta                                         (the critic)
-        H(S, a) <- H(S, a) + alpha delta (1{a = A} - pi(a | S)),  a in A(S)  (the actor)
+        V(S) <- V(S) + alpha_w delta                                          (the critic)
+        theta(S, a) <- theta(S, a) + alpha_theta delta (1{a = A} - pi(a | S)),  a in A(S)
 
-    The actor's step is the gradient of ln pi(A | S) for the softmax in tabular preferences.
-    Step sizes are named as in the course: ``alpha`` for the actor (the book's alpha^theta),
-    ``beta`` for the critic (alpha^w); the 1st edition names them the other way round. As in
-    the 1st edition, the actor's step has no factor gamma^t (section 13.5's I), which makes
-    no difference on undiscounted tasks. Preferences start at 0 (the equiprobable policy).
+    The actor's step (the last line) is the gradient of ln pi(A | S) for the softmax in
+    tabular preferences; the critic's table V is the book's w. As in the 1st edition, the
+    actor's step has no factor gamma^t (section 13.5's I), which makes no difference on
+    undiscounted tasks. Preferences start at 0 (the equiprobable policy).
 
     Parameters
     ----------
@@ -56,10 +55,10 @@ def actor_critic(
         The environment (a gymnasium environment needs Discrete spaces).
     episodes : int
         Episodes per run.
-    alpha : float
-        The actor's step size, in (0, 1].
-    beta : float
-        The critic's step size, in (0, 1].
+    alpha_theta : float
+        The actor's step size alpha^theta, in (0, 1].
+    alpha_w : float
+        The critic's step size alpha^w, in (0, 1].
     gamma : float, optional
         Discount; the environment's own by default.
     initial : float or array of shape (S,)
@@ -74,40 +73,41 @@ def actor_critic(
     Returns
     -------
     ActorCriticResult
-        Preferences ``H``, critic ``V``, per-episode ``returns`` and ``lengths``; ``policy``
-        (the softmax of H) as a property.
+        Preferences ``theta``, critic ``V``, per-episode ``returns`` and ``lengths``; ``policy``
+        (the softmax of theta) as a property.
 
     Examples
     --------
     >>> import rlbook as rl
     >>> result = rl.td.actor_critic(rl.envs.make("gridworld"), episodes=100, runs=4, rng=0)
-    >>> result.H.shape, result.V.shape, result.policy.shape
+    >>> result.theta.shape, result.V.shape, result.policy.shape
     ((4, 16, 4), (4, 16), (4, 16, 4))
     """
     s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
-    alpha, beta = _learn.check_alpha(alpha), _learn.check_alpha(beta, "beta")
+    alpha_theta = _learn.check_alpha(alpha_theta, "alpha_theta")
+    alpha_w = _learn.check_alpha(alpha_w, "alpha_w")
     env, gamma, rng = s_.env, s_.gamma, s_.rng
     S, A = env.n_states, env.n_actions
-    H = Table(np.zeros((s_.runs, S, A)))
+    theta = Table(np.zeros((s_.runs, S, A)))  # the actor's preferences theta(s, a)
     V = _learn.initial_table("initial", initial, (S,), s_.runs)
     v = V.reshape(-1)  # V[run, s] is v[run * S + s]
     allowed = _learn.action_mask(env)
     sim = s_.episodes_loop()
     while sim.running:
-        pi = _policy.softmax(H.rows(sim.s), 1.0, None if allowed is None else allowed[sim.s])
+        pi = _policy.softmax(theta.rows(sim.s), 1.0, None if allowed is None else allowed[sim.s])
         a = _policy.sample_rows(pi, rng)
         t = sim.step(a)
-        here, there = H.index(t.s), H.index(t.s_next)
+        here, there = theta.index(t.s), theta.index(t.s_next)
         delta = t.r + gamma * ~t.terminated * v[there] - v[here]
         delta *= t.active
-        v[here] += beta * delta  # the critic: V(S) <- V(S) + beta delta
+        v[here] += alpha_w * delta  # the critic: V(S) <- V(S) + alpha_w delta
         grad = -pi  # the gradient of ln pi(A | S): 1{a = A} - pi(a | S)
-        grad.reshape(-1)[H.pick_index(a)] += 1.0
-        H.add_rows(t.s, alpha * delta[:, None] * grad)  # the actor: H(S, .) += alpha delta grad
-    params = {"alpha": alpha, "beta": beta, "gamma": gamma}
+        grad.reshape(-1)[theta.pick_index(a)] += 1.0
+        theta.add_rows(t.s, alpha_theta * delta[:, None] * grad)  # the actor: theta(S, .) += ...
+    params = {"alpha_theta": alpha_theta, "alpha_w": alpha_w, "gamma": gamma}
     return ActorCriticResult(
-        method="actor_critic", params=params, H=_learn.squeeze(H.table(), s_),
+        method="actor_critic", params=params, theta=_learn.squeeze(theta.table(), s_),
         V=_learn.squeeze(V, s_), returns=_learn.squeeze(sim.returns, s_),
         lengths=_learn.squeeze(sim.lengths, s_), truncated=_learn.squeeze(sim.truncated, s_),
         allowed=np.asarray(env.allowed), seed=s_.seed,

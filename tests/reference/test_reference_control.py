@@ -39,7 +39,7 @@ METHODS = {
         f"q_lambda({trace})": (rl.td.q_lambda, ref.q_lambda, {"lam": 0.8, "trace": trace})
         for trace in TRACES
     },
-    "actor_critic": (rl.td.actor_critic, ref.actor_critic, {"beta": 0.3}),
+    "actor_critic": (rl.td.actor_critic, ref.actor_critic, {"alpha_w": 0.3}),
 }
 #: The methods whose choices are all epsilon-greedy in Q (no coin, no softmax).
 GREEDY = [name for name in METHODS if name not in ("double_q_learning", "actor_critic")]
@@ -50,11 +50,13 @@ def run_fast(name, mdp, *, runs, rng, epsilon, **kw):
     fast, _, extra = METHODS[name]
     if name != "actor_critic":
         kw["epsilon"] = epsilon
+    else:  # the actor's step size is alpha^theta
+        kw["alpha_theta"] = kw.pop("alpha")
     result = fast(mdp, runs=runs, rng=rng, **extra, **kw)
     if name == "double_q_learning":
         tables = [result.Q1, result.Q2]
     elif name == "actor_critic":
-        tables = [result.H, result.V]
+        tables = [result.theta, result.V]
     else:
         tables = [result.Q]
     return np.concatenate([T.reshape(runs, -1) for T in tables], axis=1), result
@@ -65,6 +67,8 @@ def run_reference(name, mdp, *, runs, rng, epsilon, **kw):
     _, reference, extra = METHODS[name]
     if name != "actor_critic":
         kw["epsilon"] = epsilon
+    else:
+        kw["alpha_theta"] = kw.pop("alpha")
     rng = np.random.default_rng(rng)
     outs = [reference(mdp, rng=rng, **extra, **kw) for _ in range(runs)]
     learned = np.array([np.concatenate([np.ravel(T) for T in out[:-1]]) for out in outs])
