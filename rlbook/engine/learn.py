@@ -83,18 +83,18 @@ def setup(
     """
     from rlbook._validation import check_rng
 
-    sim = simulator(env)
-    if not isinstance(sim, DiscreteSimulator):
+    loop = simulator(env)
+    if not isinstance(loop, DiscreteSimulator):
         raise TypeError(
             f"a tabular method needs integer states (a FiniteMDP or a Discrete observation "
             f"space); {type(env).__name__} has continuous states"
         )
     count = check_runs(runs)
     if gamma is None:
-        gamma = sim.gamma if isinstance(sim, Discounted) else 1.0
+        gamma = loop.gamma if isinstance(loop, Discounted) else 1.0
     seed = seed_of(rng)
     return Setup(
-        env=sim, runs=1 if count is None else count, squeeze=count is None,
+        env=loop, runs=1 if count is None else count, squeeze=count is None,
         gamma=check_gamma(gamma), rng=check_rng(rng), seed=seed,
         episodes=check_count("episodes", episodes),
         max_steps=None if max_steps is None else check_count("max_steps", max_steps),
@@ -265,7 +265,7 @@ class Table:
         return self.T
 
 
-def next_actions(Q: Table, behave: Behaviour, sim: Episodes, t: Transition) -> tuple:
+def next_actions(Q: Table, behave: Behaviour, loop: Episodes, step: Transition) -> tuple:
     """A' ~ behaviour(Q(S', .)) for every run, with Q(S', A') and the A' it was taken at.
 
     Returns ``(a_next, q_next, a_boot, q)``. A run that goes on acts from S' = ``sim.s`` with
@@ -275,20 +275,20 @@ def next_actions(Q: Table, behave: Behaviour, sim: Episodes, t: Transition) -> t
     a value of the new start state, which the target masks out. ``q`` holds Q(sim.s, .), the
     values ``a_next`` was drawn from (for :func:`first_actions`).
     """
-    q = Q.rows(sim.s)
-    a_next = behave(q, sim.s, sim.episode)
+    q = Q.rows(loop.s)
+    a_next = behave(q, loop.s, loop.episode)
     q_next, a_boot = Q.pick(q, a_next), a_next
-    boot = (t.done & ~t.terminated).nonzero()[0]
+    boot = (step.done & ~step.terminated).nonzero()[0]
     if boot.size:
-        s = t.s_next[boot]
+        s = step.s_next[boot]
         q_boot = Q.rows(s, boot)
         a_boot = a_next.copy()
-        a_boot[boot] = behave(q_boot, s, t.episode[boot])
+        a_boot[boot] = behave(q_boot, s, step.episode[boot])
         q_next[boot] = np.take_along_axis(q_boot, a_boot[boot, None], axis=1)[:, 0]
     return a_next, q_next, a_boot, q
 
 
-def first_actions(a: np.ndarray, Q: Table, behave: Behaviour, sim: Episodes, t: Transition,
+def first_actions(a: np.ndarray, Q: Table, behave: Behaviour, loop: Episodes, step: Transition,
                   q_before: np.ndarray) -> np.ndarray:  # fmt: skip
     """``a``, where each run whose episode just ended acts from Q after that episode's updates.
 
@@ -298,14 +298,14 @@ def first_actions(a: np.ndarray, Q: Table, behave: Behaviour, sim: Episodes, t: 
     updates left as they were keeps its action, a draw from the same policy, and the others
     draw again.
     """
-    done = t.done.nonzero()[0]
+    done = step.done.nonzero()[0]
     if done.size:
-        s = sim.s[done]
+        s = loop.s[done]
         q = Q.rows(s, done)
         changed = (q != q_before[done]).any(axis=1).nonzero()[0]
         if changed.size:
             runs = done[changed]
-            a[runs] = behave(q[changed], s[changed], sim.episode[runs])
+            a[runs] = behave(q[changed], s[changed], loop.episode[runs])
     return a
 
 
@@ -318,7 +318,7 @@ def squeeze(value: Any, setup: Setup) -> Any:
 
 
 
-def control_result(method: str, params: dict, Q: np.ndarray, sim: Episodes, s: Setup):
+def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: Setup):
     """Package a control method's tables and its loop's records.
 
     Parameters
@@ -339,8 +339,8 @@ def control_result(method: str, params: dict, Q: np.ndarray, sim: Episodes, s: S
     ControlResult
     """
     return ControlResult(
-        method=method, params=dict(params), Q=squeeze(Q, s), returns=squeeze(sim.returns, s),
-        lengths=squeeze(sim.lengths, s), truncated=squeeze(sim.truncated, s),
+        method=method, params=dict(params), Q=squeeze(Q, s), returns=squeeze(loop.returns, s),
+        lengths=squeeze(loop.lengths, s), truncated=squeeze(loop.truncated, s),
         allowed=np.asarray(s.env.allowed), seed=s.seed,
     )  # fmt: skip
 
@@ -348,7 +348,7 @@ def control_result(method: str, params: dict, Q: np.ndarray, sim: Episodes, s: S
 
 
 def prediction_result(method: str, params: dict, V: np.ndarray, history: np.ndarray,
-                      sim: Episodes, s: Setup) -> PredictionResult:  # fmt: skip
+                      loop: Episodes, s: Setup) -> PredictionResult:  # fmt: skip
     """Package a prediction method's estimates and its loop's records.
 
     Parameters
@@ -372,7 +372,7 @@ def prediction_result(method: str, params: dict, V: np.ndarray, history: np.ndar
     """
     return PredictionResult(
         method=method, params=dict(params), V=squeeze(V, s), history=squeeze(history, s),
-        returns=squeeze(sim.returns, s), lengths=squeeze(sim.lengths, s), seed=s.seed,
+        returns=squeeze(loop.returns, s), lengths=squeeze(loop.lengths, s), seed=s.seed,
     )  # fmt: skip
 
 

@@ -78,7 +78,7 @@ class EpisodeBuffer:
         self.extra = {k: np.pad(v, ((0, 0), (0, pad)), constant_values=1.0)
                       for k, v in self.extra.items()}  # fmt: skip
 
-    def write(self, t: Transition, **extra: np.ndarray) -> None:
+    def write(self, step: Transition, **extra: np.ndarray) -> None:
         """Store S_t, A_t, R_{t+1} (and the ``extra`` fields) of every run at its column t.
 
         Parameters
@@ -88,16 +88,16 @@ class EpisodeBuffer:
         **extra
             One (runs,) array per name given at construction.
         """
-        top = int(t.t.max()) + 1
+        top = int(step.t.max()) + 1
         if top > self.S.shape[1]:
             self._grow(top)
-        self.S[self.rows, t.t] = t.s
-        self.A[self.rows, t.t] = t.a
-        self.R[self.rows, t.t] = t.r
+        self.S[self.rows, step.t] = step.s
+        self.A[self.rows, step.t] = step.a
+        self.R[self.rows, step.t] = step.r
         for name, value in extra.items():
-            self.extra[name][self.rows, t.t] = value
+            self.extra[name][self.rows, step.t] = value
 
-    def take(self, t: Transition) -> Finished:
+    def take(self, step: Transition) -> Finished:
         """The episodes that ended at a terminal state on this step (truncated ones are left out).
 
         Parameters
@@ -110,8 +110,8 @@ class EpisodeBuffer:
         Finished
             Their steps as padded blocks; the buffer rows are reused by the next episodes.
         """
-        run = np.flatnonzero(t.done & t.terminated)
-        length = t.t[run] + 1
+        run = np.flatnonzero(step.done & step.terminated)
+        length = step.t[run] + 1
         L = int(length.max()) if run.size else 0
         valid = np.arange(L)[None, :] < length[:, None]
         R = np.where(valid, self.R[run, :L], 0.0)
@@ -166,7 +166,7 @@ class History:
             self.array = np.full((runs, episodes + 1, states.size), np.nan)
             self.array[:, 0] = values[:, states]
 
-    def write(self, values: np.ndarray, t: Transition) -> None:
+    def write(self, values: np.ndarray, step: Transition) -> None:
         """Record ``values`` of the runs whose episode ended on step ``t``.
 
         Parameters
@@ -178,5 +178,5 @@ class History:
         """
         if self.states is None:
             return
-        run = np.flatnonzero(t.done)
-        self.array[run, t.episode[run] + 1] = values[run[:, None], self.states[None, :]]
+        run = np.flatnonzero(step.done)
+        self.array[run, step.episode[run] + 1] = values[run[:, None], self.states[None, :]]

@@ -133,21 +133,21 @@ def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray 
                              "control could not learn from it")  # fmt: skip
         n_allowed = mask.sum(axis=1)
 
-        def soft_greedy(Q, sim):
-            eps = _learn.epsilon_at(epsilon, sim.episode)
-            pi = target_actions(Q, sim.run, sim.s, allowed)
-            explore = rng.random(sim.s.shape) < eps
-            uniform = np.where(mask[sim.s], rng.random((sim.s.size, env.n_actions)), -1.0)
+        def soft_greedy(Q, loop):
+            eps = _learn.epsilon_at(epsilon, loop.episode)
+            pi = target_actions(Q, loop.run, loop.s, allowed)
+            explore = rng.random(loop.s.shape) < eps
+            uniform = np.where(mask[loop.s], rng.random((loop.s.size, env.n_actions)), -1.0)
             a = np.where(explore, uniform.argmax(axis=1), pi)
-            return a, eps / n_allowed[sim.s] + (1 - eps) * (a == pi)
+            return a, eps / n_allowed[loop.s] + (1 - eps) * (a == pi)
 
         return soft_greedy
     b = mask / mask.sum(axis=1, keepdims=True) if behavior is None else _policy.check_policy(
         env, behavior, "behavior policy")
     check_soft(env, b, mask)
 
-    def fixed(Q, sim):
-        a = _learn.policy_actions(b, sim.s, rng)
-        return a, b[sim.s, a]
+    def fixed(Q, loop):
+        a = _learn.policy_actions(b, loop.s, rng)
+        return a, b[loop.s, a]
 
     return fixed

@@ -40,11 +40,11 @@ __all__ = [
 
 
 def _result(method: str, params: dict, V: np.ndarray, weights: np.ndarray, record: History,
-            sim: Any, s_: _learn.Setup) -> MCPredictionResult:  # fmt: skip
-    base = _learn.prediction_result(method, params, V, record.array, sim, s_)
+            loop: Any, setup: _learn.Setup) -> MCPredictionResult:  # fmt: skip
+    base = _learn.prediction_result(method, params, V, record.array, loop, setup)
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
-    return MCPredictionResult(**fields, weights=_learn.squeeze(weights, s_),
-                              truncated=_learn.squeeze(sim.truncated, s_))  # fmt: skip
+    return MCPredictionResult(**fields, weights=_learn.squeeze(weights, setup),
+                              truncated=_learn.squeeze(loop.truncated, setup))  # fmt: skip
 
 
 # ---------------------------------------------------------------------- backward passes
@@ -199,25 +199,25 @@ def prediction(
     >>> result.V.shape, result.history.shape
     ((3, 7), (3, 101, 7))
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi = _policy.check_policy(env, policy, "policy")
     alpha, first_visit = check_alpha(alpha), check_flag("first_visit", first_visit)
-    V, N = state_tables(env, initial, s_.runs)
-    record = History(V, s_.episodes, history_states(env, history, s_.runs, s_.episodes))
-    sim, buffer = s_.episodes_loop(), EpisodeBuffer(s_.runs)
+    V, N = state_tables(env, initial, setup.runs)
+    record = History(V, setup.episodes, history_states(env, history, setup.runs, setup.episodes))
+    loop, buffer = setup.episodes_loop(), EpisodeBuffer(setup.runs)
     S = env.n_states
-    while sim.running:
-        t = sim.step(_learn.policy_actions(pi, sim.s, rng))
-        buffer.write(t)
-        if t.done.any():
-            ep = buffer.take(t)
+    while loop.running:
+        step = loop.step(_learn.policy_actions(pi, loop.s, rng))
+        buffer.write(step)
+        if step.done.any():
+            ep = buffer.take(step)
             visit = first_visits(ep.S, ep.valid, S) if first_visit else ep.valid
             _average_returns(V.reshape(-1), N.reshape(-1), S, ep, ep.S, visit, gamma, alpha)
-            record.write(V, t)
+            record.write(V, step)
     params = {"first_visit": first_visit, "alpha": alpha, "gamma": gamma}
-    return _result("prediction", params, V, N, record, sim, s_)
+    return _result("prediction", params, V, N, record, loop, setup)
 
 
 def off_policy_prediction(
@@ -293,9 +293,9 @@ def off_policy_prediction(
     >>> float(result.V[3])  # every return of the always-right policy is 1
     1.0
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi, b = (
         _policy.check_policy(env, target, "target policy"),
         _policy.check_policy(env, behavior, "behavior policy"),
@@ -304,26 +304,26 @@ def off_policy_prediction(
     weighted, first_visit = check_flag("weighted", weighted), check_flag("first_visit",
                                                                            first_visit)
     ratio = np.divide(pi, b, out=np.zeros_like(pi), where=b > 0)  # rho = pi(a|s) / b(a|s)
-    V, weight = state_tables(env, initial, s_.runs)
-    record = History(V, s_.episodes, history_states(env, history, s_.runs, s_.episodes))
-    sim, buffer = s_.episodes_loop(), EpisodeBuffer(s_.runs)
+    V, weight = state_tables(env, initial, setup.runs)
+    record = History(V, setup.episodes, history_states(env, history, setup.runs, setup.episodes))
+    loop, buffer = setup.episodes_loop(), EpisodeBuffer(setup.runs)
     S = env.n_states
-    while sim.running:
-        t = sim.step(_learn.policy_actions(b, sim.s, rng))
-        buffer.write(t)
-        if t.done.any():
-            ep = buffer.take(t)
+    while loop.running:
+        step = loop.step(_learn.policy_actions(b, loop.s, rng))
+        buffer.write(step)
+        if step.done.any():
+            ep = buffer.take(step)
             visit = first_visits(ep.S, ep.valid, S) if first_visit else ep.valid
             rho = np.where(ep.valid, ratio[ep.S, ep.A], 1.0)
             _importance_returns(V.reshape(-1), weight.reshape(-1), S, ep, visit, rho, gamma,
                                 weighted)  # fmt: skip
-            record.write(V, t)
+            record.write(V, step)
     params = {"weighted": weighted, "first_visit": first_visit, "gamma": gamma}
-    return _result("off_policy_prediction", params, V, weight, record, sim, s_)
+    return _result("off_policy_prediction", params, V, weight, record, loop, setup)
 
 
 # ---------------------------------------------------------------------- control
-def _first_visit_control(s_: _learn.Setup, Q: np.ndarray, choose: Any) -> Any:
+def _first_visit_control(setup: _learn.Setup, Q: np.ndarray, choose: Any) -> Any:
     """Play with ``choose(sim) -> actions``; after each episode, for t = T-1, ..., 0:
 
         G <- gamma G + R_{t+1}
@@ -334,17 +334,17 @@ def _first_visit_control(s_: _learn.Setup, Q: np.ndarray, choose: Any) -> Any:
     """
     S, A = Q.shape[1:]
     N = np.zeros_like(Q)
-    sim, buffer = s_.episodes_loop(), EpisodeBuffer(s_.runs)
-    while sim.running:
-        t = sim.step(choose(sim))
-        buffer.write(t)
-        if t.done.any():
-            ep = buffer.take(t)
+    loop, buffer = setup.episodes_loop(), EpisodeBuffer(setup.runs)
+    while loop.running:
+        step = loop.step(choose(loop))
+        buffer.write(step)
+        if step.done.any():
+            ep = buffer.take(step)
             pair = ep.S * A + ep.A
             first = first_visits(pair, ep.valid, S * A)
-            _average_returns(Q.reshape(-1), N.reshape(-1), S * A, ep, pair, first, s_.gamma,
+            _average_returns(Q.reshape(-1), N.reshape(-1), S * A, ep, pair, first, setup.gamma,
                              None)  # fmt: skip
-    return sim
+    return loop
 
 
 def exploring_starts(
@@ -403,18 +403,18 @@ def exploring_starts(
     >>> walk.action_labels[int(result.Q[3].argmax())]
     'right'
     """
-    s_ = _learn.setup(exploring_env(env, starts), episodes=episodes, runs=runs, rng=rng,
+    setup = _learn.setup(exploring_env(env, starts), episodes=episodes, runs=runs, rng=rng,
                       gamma=gamma, max_steps=max_steps)  # fmt: skip
-    env, rng = s_.env, s_.rng
-    Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs)
+    env, rng = setup.env, setup.rng
+    Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
 
-    def choose(sim):  # A_0 uniform over A(S_0) (epsilon 1 at t = 0), then greedy (epsilon 0)
-        return _learn.epsilon_greedy_actions(Q, sim.s, (sim.t == 0) * 1.0, allowed, rng)
+    def choose(loop):  # A_0 uniform over A(S_0) (epsilon 1 at t = 0), then greedy (epsilon 0)
+        return _learn.epsilon_greedy_actions(Q, loop.s, (loop.t == 0) * 1.0, allowed, rng)
 
-    sim = _first_visit_control(s_, Q, choose)
-    params = {"starts": starts, "gamma": s_.gamma}
-    return _learn.control_result("exploring_starts", params, Q, sim, s_)
+    loop = _first_visit_control(setup, Q, choose)
+    params = {"starts": starts, "gamma": setup.gamma}
+    return _learn.control_result("exploring_starts", params, Q, loop, setup)
 
 
 def on_policy_control(
@@ -469,20 +469,20 @@ def on_policy_control(
     >>> result.Q.shape, result.returns.shape
     ((2, 16, 4), (2, 50))
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
-    env, rng = s_.env, s_.rng
+    env, rng = setup.env, setup.rng
     epsilon = _learn.check_epsilon(epsilon)
-    Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs)
+    Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
 
-    def choose(sim):
-        eps = _learn.epsilon_at(epsilon, sim.episode)
-        return _learn.epsilon_greedy_actions(Q, sim.s, eps, allowed, rng)
+    def choose(loop):
+        eps = _learn.epsilon_at(epsilon, loop.episode)
+        return _learn.epsilon_greedy_actions(Q, loop.s, eps, allowed, rng)
 
-    sim = _first_visit_control(s_, Q, choose)
-    params = {"epsilon": epsilon, "gamma": s_.gamma}
-    return _learn.control_result("on_policy_control", params, Q, sim, s_)
+    loop = _first_visit_control(setup, Q, choose)
+    params = {"epsilon": epsilon, "gamma": setup.gamma}
+    return _learn.control_result("on_policy_control", params, Q, loop, setup)
 
 
 def off_policy_control(
@@ -553,22 +553,22 @@ def off_policy_control(
     >>> result.Q.argmax(axis=1)[:3].tolist()  # right, left (the switched state), right
     [1, 0, 1]
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
-    env, rng = s_.env, s_.rng
+    env, rng = setup.env, setup.rng
     S, A = env.n_states, env.n_actions
     allowed = _learn.action_mask(env)
     choose = behaviour_policy(env, behavior, epsilon, allowed, rng)
-    Q = _learn.initial_table("initial", initial, (S, A), s_.runs)
+    Q = _learn.initial_table("initial", initial, (S, A), setup.runs)
     C = np.zeros_like(Q)
-    sim, buffer = s_.episodes_loop(), EpisodeBuffer(s_.runs, extra=("b",))
-    while sim.running:
-        a, b = choose(Q, sim)  # the actions and their probabilities b(A_t | S_t)
-        t = sim.step(a)
-        buffer.write(t, b=b)
-        if t.done.any():
-            ep = buffer.take(t)
-            _greedy_target_returns(Q, C, ep, ep.extra["b"], s_.gamma, allowed)
+    loop, buffer = setup.episodes_loop(), EpisodeBuffer(setup.runs, extra=("b",))
+    while loop.running:
+        a, b = choose(Q, loop)  # the actions and their probabilities b(A_t | S_t)
+        step = loop.step(a)
+        buffer.write(step, b=b)
+        if step.done.any():
+            ep = buffer.take(step)
+            _greedy_target_returns(Q, C, ep, ep.extra["b"], setup.gamma, allowed)
     params = {"behavior": "epsilon-greedy" if epsilon is not None else (
-        "uniform" if behavior is None else "given"), "epsilon": epsilon, "gamma": s_.gamma}
-    return _learn.control_result("off_policy_control", params, Q, sim, s_)
+        "uniform" if behavior is None else "given"), "epsilon": epsilon, "gamma": setup.gamma}
+    return _learn.control_result("off_policy_control", params, Q, loop, setup)

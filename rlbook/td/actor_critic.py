@@ -83,32 +83,32 @@ def actor_critic(
     >>> result.theta.shape, result.V.shape, result.policy.shape
     ((4, 16, 4), (4, 16), (4, 16, 4))
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha_theta = _learn.check_alpha(alpha_theta, "alpha_theta")
     alpha_w = _learn.check_alpha(alpha_w, "alpha_w")
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
     S, A = env.n_states, env.n_actions
-    theta = Table(np.zeros((s_.runs, S, A)))  # the actor's preferences theta(s, a)
-    V = _learn.initial_table("initial", initial, (S,), s_.runs)
+    theta = Table(np.zeros((setup.runs, S, A)))  # the actor's preferences theta(s, a)
+    V = _learn.initial_table("initial", initial, (S,), setup.runs)
     v = V.reshape(-1)  # V[run, s] is v[run * S + s]
     allowed = _learn.action_mask(env)
-    sim = s_.episodes_loop()
-    while sim.running:
-        pi = _policy.softmax(theta.rows(sim.s), 1.0, None if allowed is None else allowed[sim.s])
+    loop = setup.episodes_loop()
+    while loop.running:
+        pi = _policy.softmax(theta.rows(loop.s), 1.0, None if allowed is None else allowed[loop.s])
         a = _policy.sample_rows(pi, rng)
-        t = sim.step(a)
-        here, there = theta.index(t.s), theta.index(t.s_next)
-        delta = t.r + gamma * ~t.terminated * v[there] - v[here]
-        delta *= t.active
+        step = loop.step(a)
+        here, there = theta.index(step.s), theta.index(step.s_next)
+        delta = step.r + gamma * ~step.terminated * v[there] - v[here]
+        delta *= step.active
         v[here] += alpha_w * delta  # the critic: V(S) <- V(S) + alpha_w delta
         grad = -pi  # the gradient of ln pi(A | S): 1{a = A} - pi(a | S)
         grad.reshape(-1)[theta.pick_index(a)] += 1.0
-        theta.add_rows(t.s, alpha_theta * delta[:, None] * grad)  # the actor: theta(S, .) += ...
+        theta.add_rows(step.s, alpha_theta * delta[:, None] * grad)  # the actor: theta(S, .) += ...
     params = {"alpha_theta": alpha_theta, "alpha_w": alpha_w, "gamma": gamma}
     return ActorCriticResult(
-        method="actor_critic", params=params, theta=_learn.squeeze(theta.table(), s_),
-        V=_learn.squeeze(V, s_), returns=_learn.squeeze(sim.returns, s_),
-        lengths=_learn.squeeze(sim.lengths, s_), truncated=_learn.squeeze(sim.truncated, s_),
-        allowed=np.asarray(env.allowed), seed=s_.seed,
+        method="actor_critic", params=params, theta=_learn.squeeze(theta.table(), setup),
+        V=_learn.squeeze(V, setup), returns=_learn.squeeze(loop.returns, setup),
+        lengths=_learn.squeeze(loop.lengths, setup), truncated=_learn.squeeze(loop.truncated, setup),
+        allowed=np.asarray(env.allowed), seed=setup.seed,
     )  # fmt: skip

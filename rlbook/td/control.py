@@ -93,40 +93,40 @@ def sarsa(
     >>> result.Q.shape, result.returns.shape
     ((16, 4), (200,))
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
-    Q, sim = _sarsa(s_, alpha=alpha, epsilon=epsilon, lam=lam, trace=trace, initial=initial,
+    Q, loop = _sarsa(setup, alpha=alpha, epsilon=epsilon, lam=lam, trace=trace, initial=initial,
                     traces=lam > 0)  # fmt: skip
-    params = {"alpha": alpha, "epsilon": epsilon, "lam": lam, "trace": trace, "gamma": s_.gamma}
-    return _learn.control_result("sarsa", params, Q, sim, s_)
+    params = {"alpha": alpha, "epsilon": epsilon, "lam": lam, "trace": trace, "gamma": setup.gamma}
+    return _learn.control_result("sarsa", params, Q, loop, setup)
 
 
-def _sarsa(s_: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, trace: str,
+def _sarsa(setup: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, trace: str,
            initial: Any, traces: bool) -> tuple[np.ndarray, Episodes]:  # fmt: skip
     """The loop of :func:`sarsa`; ``traces`` (lam > 0 in the public function) selects the
     update with eligibility traces, which at lam = 0 gives one-step Sarsa's numbers."""
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
-    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs)
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
+    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     Q = TracedTable(Q0) if traces else Table(Q0)
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
-    sim = s_.episodes_loop()
-    a = behave(Q.rows(sim.s), sim.s, sim.episode)
-    while sim.running:
-        t = sim.step(a)
-        a_next, q_next, _, q = _learn.next_actions(Q, behave, sim, t)
-        delta = t.r + gamma * ~t.terminated * q_next - Q.get(t.s, t.a)
-        delta *= t.active
+    loop = setup.episodes_loop()
+    a = behave(Q.rows(loop.s), loop.s, loop.episode)
+    while loop.running:
+        step = loop.step(a)
+        a_next, q_next, _, q = _learn.next_actions(Q, behave, loop, step)
+        delta = step.r + gamma * ~step.terminated * q_next - Q.get(step.s, step.a)
+        delta *= step.active
         if traces:
             Q.decay(gamma * lam)  # z <- gamma lam z
-            Q.visit(t.s, t.a, trace, alpha)  # z(S, A) <- 1 (replacing), z(S, A) + 1, ...
+            Q.visit(step.s, step.a, trace, alpha)  # z(S, A) <- 1 (replacing), z(S, A) + 1, ...
             Q.update(alpha * delta)  # Q <- Q + alpha delta z, for every pair
-            Q.clear(t.done)  # traces start at 0 in every episode
+            Q.clear(step.done)  # traces start at 0 in every episode
         else:
-            Q.add(t.s, t.a, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
-        a = _learn.first_actions(a_next, Q, behave, sim, t, q)
-    return Q.table(), sim
+            Q.add(step.s, step.a, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
+        a = _learn.first_actions(a_next, Q, behave, loop, step, q)
+    return Q.table(), loop
 
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
@@ -134,22 +134,22 @@ def _off_policy_control(env, target, name, *, episodes, alpha, epsilon, gamma, i
                         max_steps, runs, rng) -> ControlResult:  # fmt: skip
     """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up
     ``target(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
-    gamma, rng, env = s_.gamma, s_.rng, s_.env
-    Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs))
+    gamma, rng, env = setup.gamma, setup.rng, setup.env
+    Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs))
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
-    sim = s_.episodes_loop()
-    while sim.running:
-        q = Q.rows(sim.s)
-        a = behave(q, sim.s, sim.episode)
-        t = sim.step(a)
-        next_value = target(Q.rows(t.s_next), behave.mask(t.s_next), behave.rate(t.episode))
-        delta = t.r + gamma * ~t.terminated * next_value - Q.pick(q, a)
-        Q.add(t.s, t.a, alpha * delta * t.active)
+    loop = setup.episodes_loop()
+    while loop.running:
+        q = Q.rows(loop.s)
+        a = behave(q, loop.s, loop.episode)
+        step = loop.step(a)
+        next_value = target(Q.rows(step.s_next), behave.mask(step.s_next), behave.rate(step.episode))
+        delta = step.r + gamma * ~step.terminated * next_value - Q.pick(q, a)
+        Q.add(step.s, step.a, alpha * delta * step.active)
     params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
-    return _learn.control_result(name, params, Q.table(), sim, s_)
+    return _learn.control_result(name, params, Q.table(), loop, setup)
 
 
 def _max_value(q: np.ndarray, mask: np.ndarray | None, epsilon: Any) -> np.ndarray:
@@ -322,25 +322,25 @@ def double_q_learning(
     >>> result.Q1.shape, result.Q.shape
     ((5, 3, 10), (5, 3, 10))
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
-    gamma, rng, env = s_.gamma, s_.rng, s_.env
-    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs)
+    gamma, rng, env = setup.gamma, setup.rng, setup.env
+    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     Q12 = Table(np.concatenate([Q0, Q0]))  # the tables of run i: Q1 at row i, Q2 at runs + i
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
-    sim = s_.episodes_loop()
-    one, two = sim.run, sim.run + s_.runs
-    while sim.running:
-        a = behave(Q12.rows(sim.s, one) + Q12.rows(sim.s, two), sim.s, sim.episode)
-        t = sim.step(a)
-        update_one = rng.random(s_.runs) < 0.5  # which estimate learns: Q1 with probability 1/2
+    loop = setup.episodes_loop()
+    one, two = loop.run, loop.run + setup.runs
+    while loop.running:
+        a = behave(Q12.rows(loop.s, one) + Q12.rows(loop.s, two), loop.s, loop.episode)
+        step = loop.step(a)
+        update_one = rng.random(setup.runs) < 0.5  # which estimate learns: Q1 with probability 1/2
         this, other = np.where(update_one, one, two), np.where(update_one, two, one)
-        a_star = greedy_action(Q12.rows(t.s_next, this), behave.mask(t.s_next), rng)
-        target = Q12.get(t.s_next, a_star, other)  # Q2(S', argmax_a Q1(S', a)), or swapped
-        delta = t.r + gamma * ~t.terminated * target - Q12.get(t.s, t.a, this)
-        Q12.add(t.s, t.a, alpha * delta * t.active, this)
+        a_star = greedy_action(Q12.rows(step.s_next, this), behave.mask(step.s_next), rng)
+        target = Q12.get(step.s_next, a_star, other)  # Q2(S', argmax_a Q1(S', a)), or swapped
+        delta = step.r + gamma * ~step.terminated * target - Q12.get(step.s, step.a, this)
+        Q12.add(step.s, step.a, alpha * delta * step.active, this)
     Q1, Q2 = Q12.table()[one], Q12.table()[two]
     params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
-    result = _learn.control_result("double_q_learning", params, (Q1 + Q2) / 2, sim, s_)
-    return DoubleQResult(**vars(result), Q1=_learn.squeeze(Q1, s_), Q2=_learn.squeeze(Q2, s_))
+    result = _learn.control_result("double_q_learning", params, (Q1 + Q2) / 2, loop, setup)
+    return DoubleQResult(**vars(result), Q1=_learn.squeeze(Q1, setup), Q2=_learn.squeeze(Q2, setup))

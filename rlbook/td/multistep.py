@@ -116,37 +116,37 @@ def n_step_sarsa(
     >>> result.Q.shape, bool(result.lengths[:, -10:].mean() < result.lengths[:, :10].mean())
     ((3, 70, 4), True)
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     n, alpha = check_count("n", n), _learn.check_alpha(alpha)
     epsilon = _learn.check_epsilon(epsilon)
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
-    Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs))
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
+    Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs))
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
-    sim = s_.episodes_loop()
-    S, A, R = (_Window(s_.runs, n, dtype) for dtype in (np.int64, np.int64, float))
+    loop = setup.episodes_loop()
+    S, A, R = (_Window(setup.runs, n, dtype) for dtype in (np.int64, np.int64, float))
     powers = gamma ** np.arange(n)  # gamma^0, ..., gamma^(n-1)
-    a = behave(Q.rows(sim.s), sim.s, sim.episode)
-    while sim.running:
-        t = sim.step(a)
-        S.put(t.t, t.s)  # S_t, A_t and R_{t+1}
-        A.put(t.t, t.a)
-        R.put(t.t + 1, t.r)
-        a_next, q_next, a_boot, q = _learn.next_actions(Q, behave, sim, t)
-        tau = t.t - n + 1
-        G = R.span(tau + 1, n) @ powers + gamma**n * ~t.terminated * q_next
+    a = behave(Q.rows(loop.s), loop.s, loop.episode)
+    while loop.running:
+        step = loop.step(a)
+        S.put(step.t, step.s)  # S_t, A_t and R_{t+1}
+        A.put(step.t, step.a)
+        R.put(step.t + 1, step.r)
+        a_next, q_next, a_boot, q = _learn.next_actions(Q, behave, loop, step)
+        tau = step.t - n + 1
+        G = R.span(tau + 1, n) @ powers + gamma**n * ~step.terminated * q_next
         s_tau, a_tau = S.at(tau), A.at(tau)
         delta = G - Q.get(s_tau, a_tau)
-        delta *= t.active & (tau >= 0)
+        delta *= step.active & (tau >= 0)
         Q.add(s_tau, a_tau, alpha * delta)
         if n > 1:
-            _finish_episodes(Q, S, A, R, t, a_boot, n=n, alpha=alpha, gamma=gamma, powers=powers)
-        a = _learn.first_actions(a_next, Q, behave, sim, t, q)
+            _finish_episodes(Q, S, A, R, step, a_boot, n=n, alpha=alpha, gamma=gamma, powers=powers)
+        a = _learn.first_actions(a_next, Q, behave, loop, step, q)
     params = {"n": n, "alpha": alpha, "epsilon": epsilon, "gamma": gamma}
-    return _learn.control_result("n_step_sarsa", params, Q.table(), sim, s_)
+    return _learn.control_result("n_step_sarsa", params, Q.table(), loop, setup)
 
 
-def _finish_episodes(Q: Table, S: _Window, A: _Window, R: _Window, t: Transition,
+def _finish_episodes(Q: Table, S: _Window, A: _Window, R: _Window, step: Transition,
                      a_boot: np.ndarray, *, n: int, alpha: float, gamma: float,
                      powers: np.ndarray) -> None:  # fmt: skip
     """The n - 1 updates still pending when an episode ends at T, for tau = T - n + 1 .. T - 1.
@@ -154,12 +154,12 @@ def _finish_episodes(Q: Table, S: _Window, A: _Window, R: _Window, t: Transition
     Each is vectorised over the runs whose episode ended; their G has T - tau rewards, plus
     gamma^(T - tau) Q(S_T, A) when the episode was truncated rather than terminated.
     """
-    runs = t.done.nonzero()[0]
+    runs = step.done.nonzero()[0]
     if not runs.size:
         return
-    T = t.t[runs] + 1
-    truncated = ~t.terminated[runs]
-    s_T, a_T = t.s_next[runs], a_boot[runs]
+    T = step.t[runs] + 1
+    truncated = ~step.terminated[runs]
+    s_T, a_T = step.s_next[runs], a_boot[runs]
     for k in range(1, n):
         tau, m = T - n + k, n - k  # R_{tau+1} .. R_T: m rewards
         G = R.span(tau + 1, m, runs) @ powers[:m] + gamma**m * truncated * Q.get(s_T, a_T, runs)
@@ -236,27 +236,27 @@ def q_lambda(
     >>> result.Q.shape
     (16, 4)
     """
-    s_ = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
+    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
-    env, gamma, rng = s_.env, s_.gamma, s_.rng
-    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), s_.runs)
+    env, gamma, rng = setup.env, setup.gamma, setup.rng
+    Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     Q = TracedTable(Q0)
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
-    sim = s_.episodes_loop()
-    while sim.running:
-        q = Q.rows(sim.s)
-        a = behave(q, sim.s, sim.episode)
+    loop = setup.episodes_loop()
+    while loop.running:
+        q = Q.rows(loop.s)
+        a = behave(q, loop.s, loop.episode)
         q_sa = Q.pick(q, a)
-        Q.clear(q_sa < _learn.max_value(q, behave.mask(sim.s)))  # exploratory: z <- 0
-        t = sim.step(a)
-        target = _learn.max_value(Q.rows(t.s_next), behave.mask(t.s_next))
-        delta = t.r + gamma * ~t.terminated * target - q_sa
-        delta *= t.active
+        Q.clear(q_sa < _learn.max_value(q, behave.mask(loop.s)))  # exploratory: z <- 0
+        step = loop.step(a)
+        target = _learn.max_value(Q.rows(step.s_next), behave.mask(step.s_next))
+        delta = step.r + gamma * ~step.terminated * target - q_sa
+        delta *= step.active
         Q.decay(gamma * lam)  # z <- gamma lam z
-        Q.visit(t.s, t.a, trace, alpha)  # z(S, A) <- 1 (replacing), z(S, A) + 1, ...
+        Q.visit(step.s, step.a, trace, alpha)  # z(S, A) <- 1 (replacing), z(S, A) + 1, ...
         Q.update(alpha * delta)  # Q <- Q + alpha delta z, for every pair
-        Q.clear(t.done)  # traces start at 0 in every episode
+        Q.clear(step.done)  # traces start at 0 in every episode
     params = {"alpha": alpha, "epsilon": epsilon, "lam": lam, "trace": trace, "gamma": gamma}
-    return _learn.control_result("q_lambda", params, Q.table(), sim, s_)
+    return _learn.control_result("q_lambda", params, Q.table(), loop, setup)

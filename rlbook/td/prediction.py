@@ -123,20 +123,20 @@ def prediction(
     step_to = np.zeros_like(V) if offline else V  # where the increments go
     with quiet():
         while loop.running:
-            t = loop.step()
-            delta = t.r + gamma * ~t.terminated * V[run, t.s_next] - V[run, t.s]
-            delta = np.where(t.active, delta, 0.0)
+            step = loop.step()
+            delta = step.r + gamma * ~step.terminated * V[run, step.s_next] - V[run, step.s]
+            delta = np.where(step.active, delta, 0.0)
             if z is None:
-                step_to[run, t.s] += alpha * delta
+                step_to[run, step.s] += alpha * delta
             else:
                 z *= gamma * lam
-                _visit(z, run, t.s, trace, alpha)
+                _visit(z, run, step.s, trace, alpha)
                 step_to += alpha * delta[:, None] * z
-                z[t.done] = 0.0
-            if offline and t.done.any():
-                V[t.done] += step_to[t.done]
-                step_to[t.done] = 0.0
-            loop.record(t)
+                z[step.done] = 0.0
+            if offline and step.done.any():
+                V[step.done] += step_to[step.done]
+                step_to[step.done] = 0.0
+            loop.record(step)
     params = {"alpha": alpha, "lam": lam, "trace": trace, "offline": bool(offline)}
     return loop.result("prediction", params)
 
@@ -217,17 +217,17 @@ def n_step_prediction(
     tick = 0
     with quiet():
         while loop.running:
-            t = loop.step()
-            S_buf[:, tick % n], R_buf[:, tick % n] = t.s, t.r
+            step = loop.step()
+            S_buf[:, tick % n], R_buf[:, tick % n] = step.s, step.r
             oldest = (tick + 1) % n  # the slot of S_tau, tau = t - n + 1
             discount = powers[n - oldest : 2 * n - oldest]  # gamma^0 at the oldest slot
-            G = R_buf @ discount + gamma**n * ~t.terminated * V[run, t.s_next]
+            G = R_buf @ discount + gamma**n * ~step.terminated * V[run, step.s_next]
             s_tau = S_buf[:, oldest]
-            delta = np.where(t.active & (t.t >= n - 1), G - V[run, s_tau], 0.0)
+            delta = np.where(step.active & (step.t >= n - 1), G - V[run, s_tau], 0.0)
             V[run, s_tau] += alpha * delta
-            if n > 1 and t.done.any():
-                _n_step_tail(V, t, S_buf, R_buf, tick, gamma, alpha)
-            loop.record(t)
+            if n > 1 and step.done.any():
+                _n_step_tail(V, step, S_buf, R_buf, tick, gamma, alpha)
+            loop.record(step)
             tick += 1
     return loop.result("n_step_prediction", {"n": n, "alpha": alpha})
 
@@ -330,12 +330,12 @@ def lambda_return_prediction(
     steps = _EpisodeSteps(run.size)
     with quiet():
         while loop.running:
-            t = loop.step()
-            steps.store(t)
-            if not t.done.any():
+            step = loop.step()
+            steps.store(step)
+            if not step.done.any():
                 continue
-            ended = np.flatnonzero(t.done)
-            s, G, in_episode = _lambda_returns(V, steps, t, ended, gamma, lam)
+            ended = np.flatnonzero(step.done)
+            s, G, in_episode = _lambda_returns(V, steps, step, ended, gamma, lam)
             if summed:  # every increment from the V of the episode's start, added together
                 increment = np.where(in_episode, alpha * (G - V[ended[:, None], s]), 0.0)
                 key = np.arange(ended.size)[:, None] * S + s
@@ -344,7 +344,7 @@ def lambda_return_prediction(
             else:  # V(S_t) <- V(S_t) + alpha [G^lambda_t - V(S_t)] for t = 0 .. T-1, in turn
                 row, col = np.nonzero(in_episode)
                 apply_in_order(V, ended[row], s[row, col], G[row, col], alpha)
-            loop.record(t)
+            loop.record(step)
     return loop.result("lambda_return_prediction", {"lam": lam, "alpha": alpha})
 
 
@@ -455,14 +455,14 @@ def true_online_prediction(
     V_old = np.zeros(run.size)
     with quiet():
         while loop.running:
-            t = loop.step()
-            v, v_next = V[run, t.s], np.where(t.terminated, 0.0, V[run, t.s_next])
-            delta = t.r + gamma * v_next - v
+            step = loop.step()
+            v, v_next = V[run, step.s], np.where(step.terminated, 0.0, V[run, step.s_next])
+            delta = step.r + gamma * v_next - v
             z *= gamma * lam
-            z[run, t.s] = (1.0 - alpha) * z[run, t.s] + 1.0
-            V += np.where(t.active, alpha * (delta + v - V_old), 0.0)[:, None] * z
-            V[run, t.s] -= np.where(t.active, alpha * (v - V_old), 0.0)
-            V_old = np.where(t.done, 0.0, v_next)
-            z[t.done] = 0.0
-            loop.record(t)
+            z[run, step.s] = (1.0 - alpha) * z[run, step.s] + 1.0
+            V += np.where(step.active, alpha * (delta + v - V_old), 0.0)[:, None] * z
+            V[run, step.s] -= np.where(step.active, alpha * (v - V_old), 0.0)
+            V_old = np.where(step.done, 0.0, v_next)
+            z[step.done] = 0.0
+            loop.record(step)
     return loop.result("true_online_prediction", {"lam": lam, "alpha": alpha})
