@@ -211,23 +211,23 @@ def max_value(q: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
 
 
 class Table:
-    """Per-run tables ``T[run, s, a]``, read and written for every run at once.
+    """Per-run tables ``values[run, s, a]``, read and written for every run at once.
 
-    Reading ``T[run, s]`` and ``T[run, s, a]`` with two index arrays is numpy's slow path;
+    Reading ``values[run, s]`` and ``values[run, s, a]`` with two index arrays is numpy's slow path;
     on a flat view, row ``run * S + s`` (and entry ``(run * S + s) * A + a``) is one
     ``np.take``, several times faster on every step of a lockstep loop.
 
     Parameters
     ----------
-    T : ndarray, shape (runs, S, A), C-contiguous
+    values : ndarray, shape (runs, S, A), C-contiguous
         The tables; the methods read and write it in place.
     """
 
-    def __init__(self, T: np.ndarray):
-        if not T.flags.c_contiguous:
+    def __init__(self, values: np.ndarray):
+        if not values.flags.c_contiguous:
             raise ValueError("Table needs a C-contiguous array")
-        self.T = T
-        runs, self.n_states, self.n_actions = T.shape
+        self.values = values
+        runs, self.n_states, self.n_actions = values.shape
         self.row0 = np.arange(runs) * self.n_states
         self._pick0 = np.arange(runs) * self.n_actions
 
@@ -236,21 +236,21 @@ class Table:
         return (self.row0 if runs is None else runs * self.n_states) + s
 
     def rows(self, s: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """``T[run, s[run]]`` for every run, or ``T[runs[i], s[i]]``: shape (n, A)."""
-        return self.T.reshape(-1, self.n_actions).take(self.index(s, runs), axis=0)
+        """``values[run, s[run]]`` for every run, or ``values[runs[i], s[i]]``: shape (n, A)."""
+        return self.values.reshape(-1, self.n_actions).take(self.index(s, runs), axis=0)
 
     def get(self, s: np.ndarray, a: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """``T[run, s, a]`` for every run (or for ``runs``): shape (n,)."""
-        return self.T.reshape(-1).take(self.index(s, runs) * self.n_actions + a)
+        """``values[run, s, a]`` for every run (or for ``runs``): shape (n,)."""
+        return self.values.reshape(-1).take(self.index(s, runs) * self.n_actions + a)
 
     def add(self, s: np.ndarray, a: np.ndarray, x: np.ndarray,
             runs: np.ndarray | None = None) -> None:  # fmt: skip
-        """``T[run, s, a] += x`` for every run (or for ``runs``, each at most once)."""
-        self.T.reshape(-1)[self.index(s, runs) * self.n_actions + a] += x
+        """``values[run, s, a] += x`` for every run (or for ``runs``, each at most once)."""
+        self.values.reshape(-1)[self.index(s, runs) * self.n_actions + a] += x
 
     def add_rows(self, s: np.ndarray, x: np.ndarray, runs: np.ndarray | None = None) -> None:
-        """``T[run, s] += x[run]`` for every run (or for ``runs``), ``x`` of shape (n, A)."""
-        self.T.reshape(-1, self.n_actions)[self.index(s, runs)] += x
+        """``values[run, s] += x[run]`` for every run (or for ``runs``), ``x`` of shape (n, A)."""
+        self.values.reshape(-1, self.n_actions)[self.index(s, runs)] += x
 
     def pick_index(self, a: np.ndarray) -> np.ndarray:
         """The flat index of ``q[run, a[run]]`` in rows ``q`` (runs, A) from :meth:`rows`."""
@@ -262,7 +262,7 @@ class Table:
 
     def table(self) -> np.ndarray:
         """The tables, shape (runs, S, A)."""
-        return self.T
+        return self.values
 
 
 def next_actions(Q: Table, behave: Behaviour, loop: Episodes, step: Transition) -> tuple:

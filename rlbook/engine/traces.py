@@ -96,8 +96,8 @@ class TracedTable(Table):
     """
 
     def __init__(self, Q: np.ndarray):
-        super().__init__(np.array(Q, dtype=float, order="C"))  # T is the base values B
-        self.y = np.zeros_like(self.T)
+        super().__init__(np.array(Q, dtype=float, order="C"))  # values holds the base B
+        self.y = np.zeros_like(self.values)
         runs = Q.shape[0]
         self.c = np.ones(runs)
         self.P = np.zeros(runs)
@@ -107,18 +107,18 @@ class TracedTable(Table):
         """Q[run, s[run]] for every run, or Q[runs[i], s[i]]: shape (n, A)."""
         index = self.index(s, runs)
         P = self.P if runs is None else self.P[runs]
-        B, y = (T.reshape(-1, self.n_actions).take(index, axis=0) for T in (self.T, self.y))
+        B, y = (T.reshape(-1, self.n_actions).take(index, axis=0) for T in (self.values, self.y))
         return B + y * P[:, None]
 
     def get(self, s: np.ndarray, a: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
         """Q[run, s, a] for every run (or for ``runs``): shape (n,)."""
         pair = self.index(s, runs) * self.n_actions + a
         P = self.P if runs is None else self.P[runs]
-        return self.T.reshape(-1).take(pair) + self.y.reshape(-1).take(pair) * P
+        return self.values.reshape(-1).take(pair) + self.y.reshape(-1).take(pair) * P
 
     def table(self) -> np.ndarray:
         """Q itself, shape (runs, S, A) (a new array)."""
-        return self.T + self.y * self.P[:, None, None]
+        return self.values + self.y * self.P[:, None, None]
 
     # ---------------------------------------------------------------- the trace operations
     def decay(self, factor: float) -> None:
@@ -137,7 +137,7 @@ class TracedTable(Table):
         pair = self.index(s) * self.n_actions + a
         y = self.y.reshape(-1).take(pair)
         y_new = bump(y, trace, alpha, unit=1.0 / self.c)
-        self.T.reshape(-1)[pair] += (y - y_new) * self.P
+        self.values.reshape(-1)[pair] += (y - y_new) * self.P
         self.y.reshape(-1)[pair] = y_new
 
     def update(self, x: np.ndarray) -> None:
@@ -161,7 +161,7 @@ class TracedTable(Table):
     def _fold(self, runs: np.ndarray, scale: np.ndarray) -> None:
         """B <- B + y P, y <- scale y, c <- 1, P <- 0 in ``runs``: Q unchanged, z = scale c y."""
         n = self.c.size
-        B, y = self.T.reshape(n, -1), self.y.reshape(n, -1)  # one row per run
+        B, y = self.values.reshape(n, -1), self.y.reshape(n, -1)  # one row per run
         if runs.size == n:  # every run: whole-array operations, no gathers
             B += y * self.P[:, None]
             y *= scale[:, None]

@@ -112,28 +112,30 @@ def _sarsa(setup: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, t
     Q = TracedTable(Q0) if traces else Table(Q0)
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
-    a = behave(Q.rows(loop.s), loop.s, loop.episode)
+    a = behave(Q.rows(loop.s), loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
     while loop.running:
-        step = loop.step(a)
-        a_next, q_next, _, q = _learn.next_actions(Q, behave, loop, step)
-        delta = step.r + gamma * ~step.terminated * q_next - Q.get(step.s, step.a)
-        delta *= step.active
+        step = loop.step(a)  # take A, observe R, S' (for every run at once)
+        S, A, R = step.s, step.a, step.r
+        a_next, q_next, _, q = _learn.next_actions(Q, behave, loop, step)  # A', Q(S', A')
+        target = R + gamma * ~step.terminated * q_next  # Q(S', .) = 0 if S' is terminal
+        delta = target - Q.get(S, A)
+        delta *= step.active  # runs that have played all their episodes learn nothing
         if traces:
             Q.decay(gamma * lam)  # z <- gamma lam z
-            Q.visit(step.s, step.a, trace, alpha)  # z(S, A) <- 1 (replacing), z(S, A) + 1, ...
+            Q.visit(S, A, trace, alpha)  # z(S, A) <- bump(z(S, A)): engine.traces.bump
             Q.update(alpha * delta)  # Q <- Q + alpha delta z, for every pair
             Q.clear(step.done)  # traces start at 0 in every episode
         else:
-            Q.add(step.s, step.a, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
-        a = _learn.first_actions(a_next, Q, behave, loop, step, q)
+            Q.add(S, A, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
+        a = _learn.first_actions(a_next, Q, behave, loop, step, q)  # S <- S'; A <- A'
     return Q.table(), loop
 
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
-def _off_policy_control(env, target, name, *, episodes, alpha, epsilon, gamma, initial,
+def _off_policy_control(env, backup, name, *, episodes, alpha, epsilon, gamma, initial,
                         max_steps, runs, rng) -> ControlResult:  # fmt: skip
     """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up
-    ``target(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
+    ``backup(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
                       max_steps=max_steps)  # fmt: skip
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
@@ -142,12 +144,14 @@ def _off_policy_control(env, target, name, *, episodes, alpha, epsilon, gamma, i
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
     while loop.running:
-        q = Q.rows(loop.s)
-        a = behave(q, loop.s, loop.episode)
-        step = loop.step(a)
-        next_value = target(Q.rows(step.s_next), behave.mask(step.s_next), behave.rate(step.episode))
-        delta = step.r + gamma * ~step.terminated * next_value - Q.pick(q, a)
-        Q.add(step.s, step.a, alpha * delta * step.active)
+        q = Q.rows(loop.s)  # Q(S, .)
+        a = behave(q, loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
+        step = loop.step(a)  # take A, observe R, S'
+        S, A, R, S_next = step.s, step.a, step.r, step.s_next
+        v_next = backup(Q.rows(S_next), behave.mask(S_next), behave.rate(step.episode))
+        target = R + gamma * ~step.terminated * v_next  # v_next: max_a Q(S', a), or E_pi Q(S', .)
+        delta = target - Q.pick(q, a)
+        Q.add(S, A, alpha * delta * step.active)  # Q(S, A) <- Q(S, A) + alpha delta
     params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
     return _learn.control_result(name, params, Q.table(), loop, setup)
 
@@ -336,10 +340,11 @@ def double_q_learning(
         step = loop.step(a)
         update_one = rng.random(setup.runs) < 0.5  # which estimate learns: Q1 with probability 1/2
         this, other = np.where(update_one, one, two), np.where(update_one, two, one)
-        a_star = greedy_action(Q12.rows(step.s_next, this), behave.mask(step.s_next), rng)
-        target = Q12.get(step.s_next, a_star, other)  # Q2(S', argmax_a Q1(S', a)), or swapped
-        delta = step.r + gamma * ~step.terminated * target - Q12.get(step.s, step.a, this)
-        Q12.add(step.s, step.a, alpha * delta * step.active, this)
+        S, A, R, S_next = step.s, step.a, step.r, step.s_next
+        a_star = greedy_action(Q12.rows(S_next, this), behave.mask(S_next), rng)  # argmax Q1(S')
+        target = R + gamma * ~step.terminated * Q12.get(S_next, a_star, other)  # ... Q2(S', a*)
+        delta = target - Q12.get(S, A, this)
+        Q12.add(S, A, alpha * delta * step.active, this)  # Q1(S, A) += alpha delta, or Q2
     Q1, Q2 = Q12.table()[one], Q12.table()[two]
     params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
     result = _learn.control_result("double_q_learning", params, (Q1 + Q2) / 2, loop, setup)

@@ -123,16 +123,17 @@ def prediction(
     step_to = np.zeros_like(V) if offline else V  # where the increments go
     with quiet():
         while loop.running:
-            step = loop.step()
-            delta = step.r + gamma * ~step.terminated * V[run, step.s_next] - V[run, step.s]
+            step = loop.step()  # A ~ pi(. | S); take A, observe R, S'
+            S, R, S_next = step.s, step.r, step.s_next
+            delta = R + gamma * ~step.terminated * V[run, S_next] - V[run, S]  # the TD error
             delta = np.where(step.active, delta, 0.0)
             if z is None:
-                step_to[run, step.s] += alpha * delta
+                step_to[run, S] += alpha * delta  # V(S) <- V(S) + alpha delta
             else:
-                z *= gamma * lam
-                _visit(z, run, step.s, trace, alpha)
-                step_to += alpha * delta[:, None] * z
-                z[step.done] = 0.0
+                z *= gamma * lam  # z <- gamma lam z
+                _visit(z, run, S, trace, alpha)  # z(S) <- bump(z(S)): engine.traces.bump
+                step_to += alpha * delta[:, None] * z  # V <- V + alpha delta z
+                z[step.done] = 0.0  # traces start at 0 in every episode
             if offline and step.done.any():
                 V[step.done] += step_to[step.done]
                 step_to[step.done] = 0.0
