@@ -187,3 +187,22 @@ def test_maximization_bias_mdp_is_example_6_7():
     s_next, r, terminated = mdp.step(np.full(4, A), np.array([left, left, right, right]), rng)
     assert s_next.tolist() == [B, B, mdp.state_index("end")] * 1 + [mdp.state_index("end")]
     assert np.all(r == 0) and terminated.tolist() == [False, False, True, True]
+
+
+@pytest.mark.parametrize(
+    "method",
+    [
+        lambda env, **kw: rl.td.sarsa(env, episodes=30, **kw),
+        lambda env, **kw: rl.td.prediction(
+            env, rl.policy.uniform(env), episodes=30, alpha=0.1, **kw
+        ),
+        lambda env, **kw: rl.mc.on_policy_control(env, episodes=30, epsilon=0.1, **kw),
+    ],
+)
+def test_progress_bar_shows_episodes_and_changes_no_number(method, capsys):
+    grid = rl.envs.make("gridworld")
+    quiet = method(grid, runs=3, rng=5)
+    shown = method(grid, runs=3, rng=5, progress=True)
+    np.testing.assert_array_equal(quiet.returns, shown.returns)
+    err = capsys.readouterr().err
+    assert "/90 [" in err and "episode/s" in err  # 3 runs x 30 episodes, on stderr

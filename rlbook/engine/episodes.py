@@ -35,6 +35,7 @@ import dataclasses
 from typing import Any
 
 import gymnasium as gym
+from tqdm.auto import tqdm
 import numpy as np
 
 from rlbook._arrays import readonly
@@ -101,6 +102,8 @@ class Episodes:
         by default.
     rng : numpy.random.Generator
         The source of randomness of the simulator.
+    progress : bool
+        Show a progress bar (``tqdm.auto``) of the episodes finished over all runs.
 
     Attributes
     ----------
@@ -124,6 +127,7 @@ class Episodes:
         runs: int,
         max_steps: int | None,
         rng: np.random.Generator,
+        progress: bool = False,
     ):
         self.env = env
         self.episodes = check_count("episodes", episodes)
@@ -144,6 +148,8 @@ class Episodes:
         self._active = readonly(np.ones(self.runs, dtype=bool))
         self._none = readonly(np.zeros(self.runs, dtype=bool))  # ``done`` of a tick where none ends
         self._running = True
+        self._bar = tqdm(total=self.runs * self.episodes, unit="episode", leave=False,
+                         disable=not progress)  # fmt: skip
         # A FiniteMDP is sampled directly, after one cheap check of the whole batch.
         self._allowed = env.allowed.ravel() if isinstance(env, FiniteMDP) else None
         self._stateful = isinstance(env, StatefulSimulator)
@@ -196,6 +202,9 @@ class Episodes:
             self.episode = episode + done
             self._active = readonly(self.episode < self.episodes)
             self._running = bool(self._active.any())
+            self._bar.update(runs.size)
+            if not self._running:
+                self._bar.close()
         # Every ended episode restarts, so no simulator idles in a terminal state.
         runs = ended.nonzero()[0]
         self._G[runs] = 0.0

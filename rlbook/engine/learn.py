@@ -44,11 +44,12 @@ class Setup:
     seed: int | None
     episodes: int
     max_steps: int | None
+    progress: bool = False
 
     def episodes_loop(self) -> Episodes:
         """A fresh lockstep loop over this call's runs and episodes."""
         return Episodes(self.env, episodes=self.episodes, runs=self.runs,
-                        max_steps=self.max_steps, rng=self.rng)  # fmt: skip
+                        max_steps=self.max_steps, rng=self.rng, progress=self.progress)  # fmt: skip
 
 
 def setup(
@@ -59,6 +60,7 @@ def setup(
     rng: RNGLike,
     gamma: float | None,
     max_steps: int | None,
+    progress: bool = False,
 ) -> Setup:
     """Check the keywords every learning method takes and normalise ``rng`` once.
 
@@ -76,6 +78,8 @@ def setup(
         Discount; the environment's own (1 for a gymnasium environment) when None.
     max_steps : int or None
         Cap on an episode's length, a truncation.
+    progress : bool
+        Show a progress bar of the episodes played.
 
     Returns
     -------
@@ -98,6 +102,7 @@ def setup(
         gamma=check_gamma(gamma), rng=check_rng(rng), seed=seed,
         episodes=check_count("episodes", episodes),
         max_steps=None if max_steps is None else check_count("max_steps", max_steps),
+        progress=bool(progress),
     )  # fmt: skip
 
 

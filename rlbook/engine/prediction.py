@@ -39,6 +39,8 @@ class PredictionLoop:
         Independent runs; None for one run without a runs axis in the result.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call.
+    progress : bool
+        Show a progress bar of the episodes played.
 
     Attributes
     ----------
@@ -53,9 +55,10 @@ class PredictionLoop:
     """
 
     def __init__(self, env: Any, policy: Any, *, episodes: int, gamma: float | None,
-                 initial: Any, max_steps: int | None, runs: int | None, rng: RNGLike):  # fmt: skip
+                 initial: Any, max_steps: int | None, runs: int | None, rng: RNGLike,
+                 progress: bool = False):  # fmt: skip
         self.setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                                  max_steps=max_steps)  # fmt: skip
+                                  max_steps=max_steps, progress=progress)  # fmt: skip
         self.env = self.setup.env
         self.policy = check_policy(self.env, policy)
         self.gamma = self.setup.gamma

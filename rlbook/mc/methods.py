@@ -145,6 +145,7 @@ def prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> MCPredictionResult:
     """Monte Carlo prediction of v_pi from sample returns (section 5.1; constant alpha: 6.1).
 
@@ -184,6 +185,8 @@ def prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -200,7 +203,7 @@ def prediction(
     ((3, 7), (3, 101, 7))
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi = _policy.check_policy(env, policy, "policy")
     alpha, first_visit = check_alpha(alpha), check_flag("first_visit", first_visit)
@@ -234,6 +237,7 @@ def off_policy_prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> MCPredictionResult:
     """Off-policy MC prediction of v_pi by importance sampling (sections 5.5-5.6).
 
@@ -275,6 +279,8 @@ def off_policy_prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -294,7 +300,7 @@ def off_policy_prediction(
     1.0
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi, b = (
         _policy.check_policy(env, target, "target policy"),
@@ -357,6 +363,7 @@ def exploring_starts(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Monte Carlo ES, control with exploring starts (section 5.3).
 
@@ -389,6 +396,8 @@ def exploring_starts(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -404,7 +413,7 @@ def exploring_starts(
     'right'
     """
     setup = _learn.setup(exploring_env(env, starts), episodes=episodes, runs=runs, rng=rng,
-                      gamma=gamma, max_steps=max_steps)  # fmt: skip
+                      gamma=gamma, max_steps=max_steps, progress=progress)  # fmt: skip
     env, rng = setup.env, setup.rng
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
@@ -427,6 +436,7 @@ def on_policy_control(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """On-policy first-visit MC control for epsilon-soft policies (section 5.4).
 
@@ -455,6 +465,8 @@ def on_policy_control(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -470,7 +482,7 @@ def on_policy_control(
     ((2, 16, 4), (2, 50))
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     env, rng = setup.env, setup.rng
     epsilon = _learn.check_epsilon(epsilon)
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
@@ -496,6 +508,7 @@ def off_policy_control(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Off-policy MC control with weighted importance sampling (section 5.7).
 
@@ -538,6 +551,8 @@ def off_policy_control(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -554,7 +569,7 @@ def off_policy_control(
     [1, 0, 1]
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     env, rng = setup.env, setup.rng
     S, A = env.n_states, env.n_actions
     allowed = _learn.action_mask(env)

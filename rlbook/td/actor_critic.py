@@ -35,6 +35,7 @@ def actor_critic(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ActorCriticResult:
     """One-step actor-critic, tabular (section 13.5; 1st edition, section 6.6).
 
@@ -69,6 +70,8 @@ def actor_critic(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -84,7 +87,7 @@ def actor_critic(
     ((4, 16, 4), (4, 16), (4, 16, 4))
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     alpha_theta = _learn.check_alpha(alpha_theta, "alpha_theta")
     alpha_w = _learn.check_alpha(alpha_w, "alpha_w")
     env, gamma, rng = setup.env, setup.gamma, setup.rng

@@ -42,6 +42,7 @@ def batch_prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> BatchPredictionResult:
     """Batch TD(0) or batch constant-alpha MC (section 6.3, Figure 6.2).
 
@@ -90,6 +91,8 @@ def batch_prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same episodes, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -107,7 +110,7 @@ def batch_prediction(
     (True, (21, 7))
     """
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
     alpha = check_alpha(alpha)
     if method not in BATCH_METHODS:
         raise unknown_name("method", method, BATCH_METHODS)

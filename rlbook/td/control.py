@@ -42,6 +42,7 @@ def sarsa(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Sarsa, on-policy TD control (section 6.4), and Sarsa(lambda) at lam > 0 (12.7).
 
@@ -80,6 +81,8 @@ def sarsa(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -94,7 +97,7 @@ def sarsa(
     ((16, 4), (200,))
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
     Q, loop = _sarsa(setup, alpha=alpha, epsilon=epsilon, lam=lam, trace=trace, initial=initial,
@@ -133,11 +136,11 @@ def _sarsa(setup: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, t
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
 def _off_policy_control(env, backup, name, *, episodes, alpha, epsilon, gamma, initial,
-                        max_steps, runs, rng) -> ControlResult:  # fmt: skip
+                        max_steps, runs, rng, progress) -> ControlResult:  # fmt: skip
     """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up
     ``backup(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
     gamma, rng, env = setup.gamma, setup.rng, setup.env
     Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs))
@@ -181,6 +184,7 @@ def q_learning(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Q-learning, off-policy TD control (section 6.5).
 
@@ -208,6 +212,8 @@ def q_learning(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -216,7 +222,7 @@ def q_learning(
     """
     return _off_policy_control(env, _max_value, "q_learning", episodes=episodes, alpha=alpha,
                                epsilon=epsilon, gamma=gamma, initial=initial,
-                               max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                               max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
 
 
 def expected_sarsa(
@@ -230,6 +236,7 @@ def expected_sarsa(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Expected Sarsa (section 6.6): the expectation over the epsilon-greedy policy at S'.
 
@@ -255,6 +262,8 @@ def expected_sarsa(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -263,7 +272,7 @@ def expected_sarsa(
     """
     return _off_policy_control(env, _expected_value, "expected_sarsa", episodes=episodes,
                                alpha=alpha, epsilon=epsilon, gamma=gamma, initial=initial,
-                               max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                               max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
 
 
 # ---------------------------------------------------------------------- Double Q-learning
@@ -280,6 +289,7 @@ def double_q_learning(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> DoubleQResult:
     """Double Q-learning (section 6.7): two estimates, one picks the action, the other values it.
 
@@ -311,6 +321,8 @@ def double_q_learning(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -327,7 +339,7 @@ def double_q_learning(
     ((5, 3, 10), (5, 3, 10))
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
     gamma, rng, env = setup.gamma, setup.rng, setup.env
     Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)

@@ -62,6 +62,7 @@ def n_step_sarsa(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """n-step Sarsa, on-policy TD control with n-step returns (section 7.2).
 
@@ -102,6 +103,8 @@ def n_step_sarsa(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -117,7 +120,7 @@ def n_step_sarsa(
     ((3, 70, 4), True)
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     n, alpha = check_count("n", n), _learn.check_alpha(alpha)
     epsilon = _learn.check_epsilon(epsilon)
     env, gamma, rng = setup.env, setup.gamma, setup.rng
@@ -182,6 +185,7 @@ def q_lambda(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> ControlResult:
     """Watkins's Q(lambda) (section 12.10): Q-learning with traces cut at exploratory actions.
 
@@ -223,6 +227,8 @@ def q_lambda(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same result, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -237,7 +243,7 @@ def q_lambda(
     (16, 4)
     """
     setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps)  # fmt: skip
+                      max_steps=max_steps, progress=progress)  # fmt: skip
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
     env, gamma, rng = setup.env, setup.gamma, setup.rng

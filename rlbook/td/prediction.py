@@ -52,6 +52,7 @@ def prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> PredictionResult:
     """TD(0) (section 6.1) and TD(lambda) with eligibility traces (section 12.2).
 
@@ -99,6 +100,8 @@ def prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same episodes, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -115,7 +118,7 @@ def prediction(
     ((7,), (101, 7))
     """
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
     alpha, lam = check_alpha(alpha), check_probability("lam", lam)
     trace = check_trace(trace)
     V, run, gamma = loop.V, loop.run, loop.gamma
@@ -154,6 +157,7 @@ def n_step_prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> PredictionResult:
     """n-step TD prediction (section 7.1).
 
@@ -193,6 +197,8 @@ def n_step_prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same episodes, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -209,7 +215,7 @@ def n_step_prediction(
     (3, 11, 21)
     """
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
     n, alpha = check_count("n", n), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     S_buf = np.zeros((run.size, n), dtype=np.int64)  # S_t and R_{t+1} of tick k: slot k % n
@@ -261,6 +267,7 @@ def lambda_return_prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> PredictionResult:
     """The offline lambda-return algorithm (section 12.1), the forward view.
 
@@ -308,6 +315,8 @@ def lambda_return_prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same episodes, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -324,7 +333,7 @@ def lambda_return_prediction(
     True
     """
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
     lam, alpha = check_probability("lam", lam), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     S = V.shape[1]
@@ -397,6 +406,7 @@ def true_online_prediction(
     max_steps: int | None = None,
     runs: int | None = None,
     rng: RNGLike = None,
+    progress: bool = False,
 ) -> PredictionResult:
     """True online TD(lambda) (section 12.5), tabular: x(s) is the one-hot vector of s.
 
@@ -433,6 +443,8 @@ def true_online_prediction(
         Independent runs, computed in lockstep; None for one run without a runs axis.
     rng : None, int or numpy.random.Generator
         The randomness of the whole call; the same seed gives the same episodes, bit for bit.
+    progress : bool
+        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
 
     Returns
     -------
@@ -449,7 +461,7 @@ def true_online_prediction(
     (2, 7)
     """
     loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng)  # fmt: skip
+                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
     lam, alpha = check_probability("lam", lam), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     z = np.zeros_like(V)
