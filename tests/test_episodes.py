@@ -11,8 +11,9 @@ from rlbook.interop.gymnasium import GymBox, GymDiscrete
 
 
 def play(env, policy_fn, *, episodes, runs, max_steps=None, seed=0):
-    sim = Episodes(env, episodes=episodes, runs=runs, max_steps=max_steps,
-                   rng=np.random.default_rng(seed))  # fmt: skip
+    sim = Episodes(
+        env, episodes=episodes, runs=runs, max_steps=max_steps, rng=np.random.default_rng(seed)
+    )
     seen = []
     a = policy_fn(sim.s)
     while sim.running:
@@ -50,8 +51,9 @@ def test_runs_advance_independently_and_cost_the_longest_run():
 def test_return_and_length_of_each_episode_match_its_steps():
     mdp = rl.envs.make("cliff-walking")
     rng = np.random.default_rng(2)
-    sim, seen = play(mdp, lambda s: rng.integers(4, size=s.shape), episodes=3, runs=4,
-                     max_steps=300)  # fmt: skip
+    sim, seen = play(
+        mdp, lambda s: rng.integers(4, size=s.shape), episodes=3, runs=4, max_steps=300
+    )
     totals = np.zeros((4, 3))
     counts = np.zeros((4, 3), int)
     for t in seen:
@@ -80,8 +82,14 @@ def test_same_seed_same_episodes_bit_for_bit():
 
     def once(seed):
         rng = np.random.default_rng(seed + 100)
-        sim, _ = play(mdp, lambda s: rng.integers(8, size=s.shape), episodes=5, runs=7,
-                      max_steps=400, seed=seed)  # fmt: skip
+        sim, _ = play(
+            mdp,
+            lambda s: rng.integers(8, size=s.shape),
+            episodes=5,
+            runs=7,
+            max_steps=400,
+            seed=seed,
+        )
         return sim.lengths, sim.returns
 
     assert all(np.array_equal(x, y) for x, y in zip(once(3), once(3), strict=True))
@@ -164,8 +172,13 @@ def test_simulator_rejects_what_it_cannot_learn_on():
     with pytest.raises(TypeError, match="cannot learn on"):
         simulator(object())
     with pytest.raises(ValueError, match="episodes"):
-        Episodes(rl.envs.make("gridworld"), episodes=0, runs=1, max_steps=None,
-                 rng=np.random.default_rng())  # fmt: skip
+        Episodes(
+            rl.envs.make("gridworld"),
+            episodes=0,
+            runs=1,
+            max_steps=None,
+            rng=np.random.default_rng(),
+        )
 
 
 def test_maximization_bias_mdp_is_example_6_7():

@@ -29,8 +29,9 @@ def one_state_mdp():
     P[0, 1] = [0.0, 1.0]
     R = np.zeros((2, 2, 2))
     R[0, 0, 1] = 1.0
-    return rl.FiniteMDP.from_arrays(P, R, gamma=1.0, initial=[1.0, 0.0], terminal=[False, True],
-                                    action_labels=("left", "right"))  # fmt: skip
+    return rl.FiniteMDP.from_arrays(
+        P, R, gamma=1.0, initial=[1.0, 0.0], terminal=[False, True], action_labels=("left", "right")
+    )
 
 
 class Recorder:
@@ -120,8 +121,15 @@ def test_sample_averages_equal_the_plain_mean_of_recorded_first_visit_returns():
     gamma = 0.9
     for first in (True, False):
         walk.log.clear()
-        result = rl.mc.prediction(walk, rl.policy.uniform(walk.mdp), episodes=30, runs=3,
-                                  gamma=gamma, first_visit=first, rng=2)  # fmt: skip
+        result = rl.mc.prediction(
+            walk,
+            rl.policy.uniform(walk.mdp),
+            episodes=30,
+            runs=3,
+            gamma=gamma,
+            first_visit=first,
+            rng=2,
+        )
         for run in range(3):
             returns = {}
             for episode in walk.episodes(run, 30):
@@ -174,8 +182,9 @@ def test_weighted_importance_sampling_has_lower_error_early_figure_5_3():
     b = rl.policy.uniform(mdp)
     mse, final = {}, {}
     for weighted in (True, False):
-        result = rl.mc.off_policy_prediction(game, pi, b, episodes=1000, runs=100,
-                                             weighted=weighted, history=[start], rng=4)  # fmt: skip
+        result = rl.mc.off_policy_prediction(
+            game, pi, b, episodes=1000, runs=100, weighted=weighted, history=[start], rng=4
+        )
         estimate = result.history[:, :, 0]
         assert result.history.shape == (100, 1001, 1)
         mse[weighted] = ((estimate - v) ** 2).mean(axis=0)
@@ -213,8 +222,9 @@ def test_off_policy_averages_equal_a_recount_of_the_recorded_episodes():
     gamma = 0.8
     for weighted in (True, False):
         walk.log.clear()
-        result = rl.mc.off_policy_prediction(walk, target, b, episodes=40, runs=2,
-                                             gamma=gamma, weighted=weighted, rng=6)  # fmt: skip
+        result = rl.mc.off_policy_prediction(
+            walk, target, b, episodes=40, runs=2, gamma=gamma, weighted=weighted, rng=6
+        )
         for run in range(2):
             num, den = np.zeros(walk.n_states), np.zeros(walk.n_states)
             for episode in walk.episodes(run, 40):
@@ -242,8 +252,9 @@ def test_pooled_estimate_is_the_estimate_of_all_episodes_together():
 # ---------------------------------------------------------------------- control
 def test_exploring_starts_finds_the_optimal_blackjack_policy_figure_5_2():
     mdp = rl.envs.make("blackjack")
-    decisions = [label for label in mdp.state_labels if isinstance(label, tuple)
-                 and len(label) == 3]  # fmt: skip
+    decisions = [
+        label for label in mdp.state_labels if isinstance(label, tuple) and len(label) == 3
+    ]
     best = rl.dp.value_iteration(mdp).Q[:200]
     optimal = best.argmax(axis=1)
     gap = np.abs(best[:, 0] - best[:, 1])
@@ -260,10 +271,15 @@ def test_exploring_starts_finds_the_optimal_blackjack_policy_figure_5_2():
 
 def test_exploring_starts_start_uniformly_in_starts_with_a_random_first_action():
     walk = Recorder(rl.envs.make("random-walk", gamma=0.9))
-    result = rl.mc.exploring_starts(walk, episodes=400, starts=[1, 4], runs=2, max_steps=50,
-                                    rng=1)  # a greedy policy can loop: cap the episodes
-    first = [(s[run], a[run]) for k, (s, a, _, _, _) in enumerate(walk.log) for run in range(2)
-             if k == 0 or walk.log[k - 1][4][run]]  # fmt: skip
+    result = rl.mc.exploring_starts(
+        walk, episodes=400, starts=[1, 4], runs=2, max_steps=50, rng=1
+    )  # a greedy policy can loop: cap the episodes
+    first = [
+        (s[run], a[run])
+        for k, (s, a, _, _, _) in enumerate(walk.log)
+        for run in range(2)
+        if k == 0 or walk.log[k - 1][4][run]
+    ]
     states, actions = np.array(first).T
     assert set(states) == {1, 4}
     assert 0.43 < np.mean(states == 1) < 0.57 and 0.43 < np.mean(actions == 1) < 0.57
@@ -280,8 +296,9 @@ def test_on_policy_control_improves_the_return():
     result = rl.mc.on_policy_control(grid, episodes=200, epsilon=0.1, runs=20, rng=9)
     assert result.returns[:, :20].mean() < -10
     assert result.returns[:, -20:].mean() > -4
-    decaying = rl.mc.on_policy_control(grid, episodes=200, epsilon=lambda k: 1 / (1 + k),
-                                       runs=20, rng=9)  # fmt: skip
+    decaying = rl.mc.on_policy_control(
+        grid, episodes=200, epsilon=lambda k: 1 / (1 + k), runs=20, rng=9
+    )
     assert decaying.returns[:, -20:].mean() > -4
 
 
@@ -304,8 +321,9 @@ def test_off_policy_control_learns_the_optimal_policy_of_small_mdps():
 
 def test_off_policy_control_with_an_epsilon_greedy_behaviour_improves():
     grid = rl.envs.make("gridworld")
-    result = rl.mc.off_policy_control(grid, episodes=300, epsilon=0.3, initial=-1000.0, runs=10,
-                                      rng=11)  # fmt: skip
+    result = rl.mc.off_policy_control(
+        grid, episodes=300, epsilon=0.3, initial=-1000.0, runs=10, rng=11
+    )
     assert result.returns[:, -30:].mean() > result.returns[:, :30].mean() + 5
 
 
@@ -357,7 +375,8 @@ def methods():
     return {
         "prediction": lambda **kw: rl.mc.prediction(walk, pi, **kw),
         "off_policy_prediction": lambda **kw: rl.mc.off_policy_prediction(
-            walk, np.tile([0.3, 0.7], (7, 1)), pi, **kw),
+            walk, np.tile([0.3, 0.7], (7, 1)), pi, **kw
+        ),
         "exploring_starts": lambda **kw: rl.mc.exploring_starts(walk, **kw),
         "on_policy_control": lambda **kw: rl.mc.on_policy_control(walk, epsilon=0.2, **kw),
         "off_policy_control": lambda **kw: rl.mc.off_policy_control(walk, **kw),
@@ -390,8 +409,7 @@ def test_history_starts_at_the_initial_values_and_can_be_narrowed():
     expected = np.where(walk.terminal, 0.0, 0.5)
     np.testing.assert_array_equal(result.history[:, 0], np.broadcast_to(expected, (2, 7)))
     np.testing.assert_array_equal(result.history[:, -1], result.V)
-    narrow = rl.mc.prediction(walk, pi, episodes=10, runs=2, initial=0.5, history=[3, 1],
-                              rng=0)  # fmt: skip
+    narrow = rl.mc.prediction(walk, pi, episodes=10, runs=2, initial=0.5, history=[3, 1], rng=0)
     np.testing.assert_array_equal(narrow.history, result.history[:, :, [3, 1]])
     assert rl.mc.prediction(walk, pi, episodes=10, history=False, rng=0).history.shape == (0, 7)
 
@@ -427,14 +445,26 @@ def test_truncated_episodes_are_not_learned_from():
         (lambda w, pi: rl.mc.on_policy_control(w, episodes=5, epsilon=-0.1), "epsilon"),
         (lambda w, pi: rl.mc.exploring_starts(w, episodes=5, starts=[0]), "terminal"),
         (lambda w, pi: rl.mc.exploring_starts(w, episodes=5, starts=[]), "at least one"),
-        (lambda w, pi: rl.mc.off_policy_prediction(
-            w, pi, np.tile([1.0, 0.0], (7, 1)), episodes=5), "does not cover target"),
-        (lambda w, pi: rl.mc.off_policy_prediction(
-            w, pi, pi[:, :1], episodes=5), "behavior policy must have shape"),
-        (lambda w, pi: rl.mc.off_policy_control(
-            w, episodes=5, behavior=np.tile([1.0, 0.0], (7, 1))), "must be soft"),
-        (lambda w, pi: rl.mc.off_policy_control(w, episodes=5, behavior=pi, epsilon=0.1),
-         "not both"),
+        (
+            lambda w, pi: rl.mc.off_policy_prediction(
+                w, pi, np.tile([1.0, 0.0], (7, 1)), episodes=5
+            ),
+            "does not cover target",
+        ),
+        (
+            lambda w, pi: rl.mc.off_policy_prediction(w, pi, pi[:, :1], episodes=5),
+            "behavior policy must have shape",
+        ),
+        (
+            lambda w, pi: rl.mc.off_policy_control(
+                w, episodes=5, behavior=np.tile([1.0, 0.0], (7, 1))
+            ),
+            "must be soft",
+        ),
+        (
+            lambda w, pi: rl.mc.off_policy_control(w, episodes=5, behavior=pi, epsilon=0.1),
+            "not both",
+        ),
         (lambda w, pi: rl.mc.off_policy_control(w, episodes=5, epsilon=0.0), "epsilon must be"),
     ],
 )

@@ -32,8 +32,9 @@ def chain(rewards=(1.0, -2.0, 3.0, 0.5, 2.0), gamma=0.9):
     P[L, 0, L] = 1.0
     R = np.zeros((L + 1, 1))
     R[:L, 0] = rewards
-    return rl.FiniteMDP.from_arrays(P, R, gamma=gamma, initial=np.eye(L + 1)[0],
-                                    terminal=np.arange(L + 1) == L)  # fmt: skip
+    return rl.FiniteMDP.from_arrays(
+        P, R, gamma=gamma, initial=np.eye(L + 1)[0], terminal=np.arange(L + 1) == L
+    )
 
 
 def greedy_path(mdp, Q, start, max_len=100):
@@ -55,11 +56,15 @@ def test_off_policy_methods_reach_q_star_on_the_gridworld():
     live = ~grid.terminal
     # A uniformly random behaviour (epsilon = 1) visits every pair; the task is deterministic,
     # so a constant step size converges exactly.
-    for method in (rl.td.q_learning, rl.td.double_q_learning,
-                   lambda env, **kw: rl.td.q_lambda(env, lam=0.8, **kw)):  # fmt: skip
+    for method in (
+        rl.td.q_learning,
+        rl.td.double_q_learning,
+        lambda env, **kw: rl.td.q_lambda(env, lam=0.8, **kw),
+    ):
         result = method(grid, episodes=300, alpha=0.5, epsilon=1.0, runs=4, rng=0)
-        np.testing.assert_allclose(result.Q[:, live], q_star[None, live].repeat(4, axis=0),
-                                   atol=1e-3)  # fmt: skip
+        np.testing.assert_allclose(
+            result.Q[:, live], q_star[None, live].repeat(4, axis=0), atol=1e-3
+        )
     double = rl.td.double_q_learning(grid, episodes=300, alpha=0.5, epsilon=1.0, runs=4, rng=0)
     for Q in (double.Q1, double.Q2):
         np.testing.assert_allclose(Q[:, live], q_star[None, live].repeat(4, axis=0), atol=1e-3)
@@ -69,8 +74,7 @@ def test_off_policy_methods_reach_q_star_on_the_gridworld():
 def test_on_policy_methods_with_glie_exploration_approach_q_star(method):
     grid = rl.envs.make("gridworld")
     v_star = rl.dp.value_iteration(grid).V
-    result = method(grid, episodes=1000, alpha=0.5, epsilon=lambda k: 1 / (k + 1), runs=8,
-                    rng=0)  # fmt: skip
+    result = method(grid, episodes=1000, alpha=0.5, epsilon=lambda k: 1 / (k + 1), runs=8, rng=0)
     live = ~grid.terminal
     np.testing.assert_allclose(result.V[:, live], v_star[None, live].repeat(8, axis=0), atol=0.01)
     # The greedy policy is optimal, but for a stale estimate of an action seldom tried.
@@ -123,12 +127,21 @@ def test_n_step_sarsa_with_n_1_is_sarsa(name):
 def test_the_trace_update_at_lam_0_is_one_step_sarsa(name):
     env = rl.envs.make(name)
     s_ = _learn.setup(env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40)
-    sarsa = rl.td.sarsa(env, episodes=60, alpha=0.5, epsilon=0.1, lam=0.0, runs=7, rng=3,
-                        max_steps=40)  # fmt: skip
+    sarsa = rl.td.sarsa(
+        env, episodes=60, alpha=0.5, epsilon=0.1, lam=0.0, runs=7, rng=3, max_steps=40
+    )
     for trace in TRACES:
-        Q, sim = td_control._sarsa(s_ if trace == "replacing" else _learn.setup(
-            env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40),
-            alpha=0.5, epsilon=0.1, lam=0.0, trace=trace, initial=0.0, traces=True)  # fmt: skip
+        Q, sim = td_control._sarsa(
+            s_
+            if trace == "replacing"
+            else _learn.setup(env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40),
+            alpha=0.5,
+            epsilon=0.1,
+            lam=0.0,
+            trace=trace,
+            initial=0.0,
+            traces=True,
+        )
         np.testing.assert_array_equal(Q, sarsa.Q)
         np.testing.assert_array_equal(sim.lengths, sarsa.lengths)
 
@@ -137,19 +150,29 @@ def test_the_trace_update_at_lam_0_is_one_step_sarsa(name):
 def test_q_lambda_with_lam_0_is_q_learning(name):
     env = rl.envs.make(name)
     kw = dict(episodes=60, alpha=0.5, epsilon=0.1, runs=7, rng=3, max_steps=40)
-    np.testing.assert_array_equal(rl.td.q_lambda(env, lam=0.0, **kw).Q,
-                                  rl.td.q_learning(env, **kw).Q)  # fmt: skip
+    np.testing.assert_array_equal(
+        rl.td.q_lambda(env, lam=0.0, **kw).Q, rl.td.q_learning(env, **kw).Q
+    )
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 5, 9])
 @pytest.mark.parametrize("max_steps", [None, 3])
 def test_n_step_sarsa_is_the_book_algorithm_including_the_tail_of_each_episode(n, max_steps):
     rewards = (1.0, -2.0, 3.0, 0.5, 2.0)
-    result = rl.td.n_step_sarsa(chain(rewards), episodes=7, n=n, alpha=0.4, epsilon=0.1,
-                                max_steps=max_steps, runs=3, rng=0)  # fmt: skip
+    result = rl.td.n_step_sarsa(
+        chain(rewards), episodes=7, n=n, alpha=0.4, epsilon=0.1, max_steps=max_steps, runs=3, rng=0
+    )
     # the boxed algorithm of section 7.2, one episode at a time (one action: no choices)
-    Q, _ = ref.n_step_sarsa(chain(rewards), episodes=7, n=n, alpha=0.4, epsilon=0.1, gamma=0.9,
-                            max_steps=max_steps or 100, rng=0)  # fmt: skip
+    Q, _ = ref.n_step_sarsa(
+        chain(rewards),
+        episodes=7,
+        n=n,
+        alpha=0.4,
+        epsilon=0.1,
+        gamma=0.9,
+        max_steps=max_steps or 100,
+        rng=0,
+    )
     expected = Q[:, 0]
     for Q in result.Q:
         np.testing.assert_allclose(Q[:, 0], expected, rtol=1e-12, atol=1e-12)
@@ -160,11 +183,21 @@ def test_n_step_sarsa_is_the_book_algorithm_including_the_tail_of_each_episode(n
 @pytest.mark.parametrize("max_steps", [None, 3])
 def test_sarsa_lambda_and_q_lambda_are_the_dense_trace_algorithm(trace, max_steps):
     rewards = (1.0, -2.0, 3.0, 0.5, 2.0)
-    kw = dict(episodes=6, alpha=0.4, epsilon=0.1, lam=0.7, trace=trace, max_steps=max_steps,
-              runs=2, rng=0)  # fmt: skip
+    kw = dict(
+        episodes=6, alpha=0.4, epsilon=0.1, lam=0.7, trace=trace, max_steps=max_steps, runs=2, rng=0
+    )
     # Sarsa(lambda) of section 12.7 with dense traces (one action: no choices)
-    Q, _ = ref.sarsa_lambda(chain(rewards), episodes=6, alpha=0.4, epsilon=0.1, lam=0.7,
-                            trace=trace, gamma=0.9, max_steps=max_steps or 100, rng=0)  # fmt: skip
+    Q, _ = ref.sarsa_lambda(
+        chain(rewards),
+        episodes=6,
+        alpha=0.4,
+        epsilon=0.1,
+        lam=0.7,
+        trace=trace,
+        gamma=0.9,
+        max_steps=max_steps or 100,
+        rng=0,
+    )
     expected = Q[:, 0]
     # With one action every action is greedy: Q(lambda) never cuts and is Sarsa(lambda).
     for method in (rl.td.sarsa, rl.td.q_lambda):
@@ -182,21 +215,22 @@ def test_q_lambda_cuts_the_traces_after_an_exploratory_action():
     P[np.arange(L), :, np.arange(1, L + 1)] = 1.0
     P[L, :, L] = 1.0
     R = np.array([[0.0, 0.5], [0.25, -1.0], [2.0, 1.5], [0.0, 0.0]])
-    mdp = rl.FiniteMDP.from_arrays(P, R, gamma=0.9, initial=np.eye(L + 1)[0],
-                                   terminal=np.arange(L + 1) == L)  # fmt: skip
+    mdp = rl.FiniteMDP.from_arrays(
+        P, R, gamma=0.9, initial=np.eye(L + 1)[0], terminal=np.arange(L + 1) == L
+    )
     Q0 = np.array([[1.0, 0.0]] * L + [[0.0, 0.0]])
     # Watkins's Q(lambda) of rlbook.reference, replacing traces cut before an action that is
     # not greedy for the current Q: 64 of its runs play the 8 sequences, one outcome each.
     rng = np.random.default_rng(1)
     expected = []
     for _ in range(64):
-        Q, _ = ref.q_lambda(mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0,
-                            rng=rng)  # fmt: skip
+        Q, _ = ref.q_lambda(mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0, rng=rng)
         if not any(np.abs(Q - e).max() < 1e-12 for e in expected):
             expected.append(Q)
     assert len(expected) == 2**L  # every sequence, each with an outcome of its own
-    result = rl.td.q_lambda(mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0,
-                            runs=64, rng=0)  # fmt: skip
+    result = rl.td.q_lambda(
+        mdp, episodes=1, alpha=0.5, epsilon=1.0, lam=0.8, initial=Q0, runs=64, rng=0
+    )
     which = [[np.abs(Q - e).max() < 1e-12 for e in expected] for Q in result.Q]
     assert all(any(row) for row in which)  # every run is one of the sequences...
     assert np.all(np.any(which, axis=0))  # ...and every sequence was played
@@ -222,8 +256,11 @@ def test_scaled_traces_equal_dense_traces(trace, decay):
         table.decay(decay)
         z *= decay
         table.visit(s, a, trace, alpha)
-        z[run, s, a] = {"accumulating": z[run, s, a] + 1, "replacing": 1.0,
-                        "dutch": (1 - alpha) * z[run, s, a] + 1}[trace]  # fmt: skip
+        z[run, s, a] = {
+            "accumulating": z[run, s, a] + 1,
+            "replacing": 1.0,
+            "dutch": (1 - alpha) * z[run, s, a] + 1,
+        }[trace]
         x = 0.1 * rng.standard_normal(runs)
         table.update(x)
         Q += x[:, None, None] * z
@@ -242,10 +279,22 @@ def test_each_episode_starts_from_the_values_its_predecessor_left(name):
     # initial values make 'bad' greedy at first; after one episode (alpha = 1) 'good' is.
     P = np.zeros((2, 2, 2))
     P[:, :, 1] = 1.0
-    mdp = rl.FiniteMDP.from_arrays(P, np.array([[-1.0, 0.0], [0.0, 0.0]]), gamma=1.0,
-                                   initial=[1.0, 0.0], terminal=[False, True])  # fmt: skip
-    result = CONTROL[name](mdp, episodes=4, alpha=1.0, epsilon=0.0, runs=3, rng=0,
-                           initial=np.array([[1.0, 0.5], [0.0, 0.0]]))  # fmt: skip
+    mdp = rl.FiniteMDP.from_arrays(
+        P,
+        np.array([[-1.0, 0.0], [0.0, 0.0]]),
+        gamma=1.0,
+        initial=[1.0, 0.0],
+        terminal=[False, True],
+    )
+    result = CONTROL[name](
+        mdp,
+        episodes=4,
+        alpha=1.0,
+        epsilon=0.0,
+        runs=3,
+        rng=0,
+        initial=np.array([[1.0, 0.5], [0.0, 0.0]]),
+    )
     # (Double Q-learning updates one of its two tables per step: 'good' wins from episode 2,
     # and then may tie with 'bad'.)
     last = 2 if name == "double_q_learning" else 4
@@ -267,8 +316,10 @@ def test_example_6_6_sarsa_walks_safely_and_q_learning_along_the_edge():
         assert reached and total == -13 and all(row >= 2 for row, _ in visited)
     # Sarsa's is longer and keeps away from the edge
     paths = [greedy_path(cliff, Q, start) for Q in sarsa.Q]
-    safe = [reached and total < -13 and min(row for row, _ in visited) <= 1
-            for total, visited, reached in paths]  # fmt: skip
+    safe = [
+        reached and total < -13 and min(row for row, _ in visited) <= 1
+        for total, visited, reached in paths
+    ]
     assert np.mean(safe) >= 0.7
     assert sum(total == -13 for total, _, _ in paths) <= 2
 
@@ -309,8 +360,7 @@ def test_n_step_methods_learn_more_from_one_episode():
 # ---------------------------------------------------------------------- gymnasium directly
 def test_q_learning_on_a_gymnasium_environment_finds_the_goal():
     env = gym.make("FrozenLake-v1", is_slippery=False)
-    result = rl.td.q_learning(env, episodes=400, alpha=0.5, epsilon=0.1, gamma=0.9, runs=4,
-                              rng=0)  # fmt: skip
+    result = rl.td.q_learning(env, episodes=400, alpha=0.5, epsilon=0.1, gamma=0.9, runs=4, rng=0)
     assert result.Q.shape == (4, 16, 4)
     assert np.all(result.returns[:, -100:].mean(axis=1) > 0.5)
     for Q in result.Q:  # the greedy policy walks to the goal in 6 steps
@@ -367,8 +417,9 @@ def test_max_steps_truncates_episodes_that_would_not_end(name):
 
 
 def test_double_q_result_keeps_both_tables():
-    result = rl.td.double_q_learning(rl.envs.make("gridworld"), episodes=30, alpha=0.5,
-                                     epsilon=0.5, rng=0)  # fmt: skip
+    result = rl.td.double_q_learning(
+        rl.envs.make("gridworld"), episodes=30, alpha=0.5, epsilon=0.5, rng=0
+    )
     assert isinstance(result, rl.td.DoubleQResult) and isinstance(result, _learn.ControlResult)
     np.testing.assert_array_equal(result.Q, (result.Q1 + result.Q2) / 2)
     assert not np.array_equal(result.Q1, result.Q2)

@@ -50,8 +50,13 @@ def replay(mdp, pi, *, episodes, runs, seed, max_steps=None):
 
 def book(run):
     """One run's episodes as the (S, R) pairs of :mod:`rlbook.reference.td`."""
-    return [(np.array([s for s, _, _, _ in episode] + [episode[-1][2]]),
-             np.array([np.nan] + [r for _, r, _, _ in episode])) for episode in run]  # fmt: skip
+    return [
+        (
+            np.array([s for s, _, _, _ in episode] + [episode[-1][2]]),
+            np.array([np.nan] + [r for _, r, _, _ in episode]),
+        )
+        for episode in run
+    ]
 
 
 # ---------------------------------------------------------------------- batch references
@@ -90,35 +95,37 @@ METHODS = {
     "td0": lambda mdp, pi, **kw: rl.td.prediction(mdp, pi, **kw),
     "td-lambda-accumulating": lambda mdp, pi, **kw: rl.td.prediction(mdp, pi, lam=0.6, **kw),
     "td-lambda-replacing": lambda mdp, pi, **kw: rl.td.prediction(
-        mdp, pi, lam=0.6, trace="replacing", **kw),
-    "td-lambda-dutch": lambda mdp, pi, **kw: rl.td.prediction(mdp, pi, lam=0.6, trace="dutch",
-                                                              **kw),
+        mdp, pi, lam=0.6, trace="replacing", **kw
+    ),
+    "td-lambda-dutch": lambda mdp, pi, **kw: rl.td.prediction(
+        mdp, pi, lam=0.6, trace="dutch", **kw
+    ),
     "n-step": lambda mdp, pi, **kw: rl.td.n_step_prediction(mdp, pi, n=4, **kw),
-    "lambda-return": lambda mdp, pi, **kw: rl.td.lambda_return_prediction(mdp, pi, lam=0.6,
-                                                                          **kw),
+    "lambda-return": lambda mdp, pi, **kw: rl.td.lambda_return_prediction(mdp, pi, lam=0.6, **kw),
     "true-online": lambda mdp, pi, **kw: rl.td.true_online_prediction(mdp, pi, lam=0.6, **kw),
-}  # fmt: skip
+}
 
 
 @pytest.mark.parametrize("name", list(METHODS))
 def test_every_method_converges_to_v_pi_on_the_5_state_walk(name):
     mdp = walk5()
     initial = np.where(mdp.terminal, 0.0, 0.5)
-    result = METHODS[name](mdp, rl.policy.uniform(mdp), episodes=300, alpha=0.03, runs=20,
-                           initial=initial, rng=1)  # fmt: skip
+    result = METHODS[name](
+        mdp, rl.policy.uniform(mdp), episodes=300, alpha=0.03, runs=20, initial=initial, rng=1
+    )
     estimate = result.history[:, -100:].mean(axis=(0, 1))  # mean over runs and late episodes
     np.testing.assert_allclose(estimate, v_pi(mdp), atol=0.03)
     np.testing.assert_allclose(v_pi(mdp)[1:6], np.arange(1, 6) / 6)
 
 
-@pytest.mark.parametrize("name", ["td0", "td-lambda-replacing", "n-step", "lambda-return",
-                                  "true-online"])  # fmt: skip
+@pytest.mark.parametrize(
+    "name", ["td0", "td-lambda-replacing", "n-step", "lambda-return", "true-online"]
+)
 def test_methods_converge_to_v_pi_on_the_19_state_walk(name):
     mdp = walk19()
     true = v_pi(mdp)
     np.testing.assert_allclose(true[1:20], np.linspace(-0.9, 0.9, 19), atol=1e-12)
-    result = METHODS[name](mdp, rl.policy.uniform(mdp), episodes=150, alpha=0.1, runs=50,
-                           rng=2)  # fmt: skip
+    result = METHODS[name](mdp, rl.policy.uniform(mdp), episodes=150, alpha=0.1, runs=50, rng=2)
     estimate = result.history[:, -75:].mean(axis=(0, 1))
     np.testing.assert_allclose(estimate, true, atol=0.12)
     assert np.sqrt(np.mean((estimate - true)[1:20] ** 2)) < 0.07
@@ -134,11 +141,29 @@ def test_td_lambda_with_each_trace_is_the_backward_view_step_by_step():
     V0 = start_values(mdp, 9)
     episodes = replay(mdp, pi, episodes=6, runs=3, seed=4)
     for trace in rl.td.TRACES:
-        result = rl.td.prediction(mdp, pi, episodes=6, alpha=0.2, lam=0.7, trace=trace,
-                                  gamma=0.9, initial=V0, runs=3, rng=4)  # fmt: skip
+        result = rl.td.prediction(
+            mdp,
+            pi,
+            episodes=6,
+            alpha=0.2,
+            lam=0.7,
+            trace=trace,
+            gamma=0.9,
+            initial=V0,
+            runs=3,
+            rng=4,
+        )
         for i in range(3):
-            _, expected = ref.td_lambda(mdp, pi, episodes=book(episodes[i]), alpha=0.2,
-                                        lam=0.7, gamma=0.9, trace=trace, initial=V0)  # fmt: skip
+            _, expected = ref.td_lambda(
+                mdp,
+                pi,
+                episodes=book(episodes[i]),
+                alpha=0.2,
+                lam=0.7,
+                gamma=0.9,
+                trace=trace,
+                initial=V0,
+            )
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-12)
 
 
@@ -147,8 +172,9 @@ def test_offline_td_lambda_equals_the_offline_lambda_return_algorithm(gamma, max
     mdp = walk19()
     pi = rl.policy.uniform(mdp)
     V0 = start_values(mdp, 0)
-    common = dict(episodes=8, alpha=0.1, gamma=gamma, initial=V0, max_steps=max_steps,
-                  runs=5, rng=3)  # fmt: skip
+    common = dict(
+        episodes=8, alpha=0.1, gamma=gamma, initial=V0, max_steps=max_steps, runs=5, rng=3
+    )
     for lam in (0.0, 0.5, 0.9, 1.0):
         backward = rl.td.prediction(mdp, pi, lam=lam, offline=True, **common)
         forward = rl.td.lambda_return_prediction(mdp, pi, lam=lam, summed=True, **common)
@@ -165,13 +191,30 @@ def test_lambda_return_is_the_weighted_sum_of_n_step_returns(summed, make, gamma
     V0 = start_values(mdp, 1)
     episodes = replay(mdp, pi, episodes=3, runs=3, seed=5, max_steps=max_steps)
     for lam in (0.0, 0.8, 1.0):
-        result = rl.td.lambda_return_prediction(mdp, pi, episodes=3, lam=lam, alpha=0.3,
-                                                summed=summed, gamma=gamma, initial=V0,
-                                                max_steps=max_steps, runs=3, rng=5)  # fmt: skip
+        result = rl.td.lambda_return_prediction(
+            mdp,
+            pi,
+            episodes=3,
+            lam=lam,
+            alpha=0.3,
+            summed=summed,
+            gamma=gamma,
+            initial=V0,
+            max_steps=max_steps,
+            runs=3,
+            rng=5,
+        )
         for i in range(3):
-            _, expected = ref.offline_lambda_return(mdp, pi, episodes=book(episodes[i]),
-                                                    lam=lam, alpha=0.3, gamma=gamma,
-                                                    summed=summed, initial=V0)  # fmt: skip
+            _, expected = ref.offline_lambda_return(
+                mdp,
+                pi,
+                episodes=book(episodes[i]),
+                lam=lam,
+                alpha=0.3,
+                gamma=gamma,
+                summed=summed,
+                initial=V0,
+            )
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-10)
 
 
@@ -182,13 +225,22 @@ def test_true_online_td_lambda_equals_the_online_lambda_return_algorithm(gamma, 
     V0 = start_values(mdp, 2)
     episodes = replay(mdp, pi, episodes=4, runs=3, seed=6, max_steps=max_steps)
     for lam in (0.0, 0.7, 1.0):
-        result = rl.td.true_online_prediction(mdp, pi, episodes=4, lam=lam, alpha=0.3,
-                                              gamma=gamma, initial=V0, max_steps=max_steps,
-                                              runs=3, rng=6)  # fmt: skip
+        result = rl.td.true_online_prediction(
+            mdp,
+            pi,
+            episodes=4,
+            lam=lam,
+            alpha=0.3,
+            gamma=gamma,
+            initial=V0,
+            max_steps=max_steps,
+            runs=3,
+            rng=6,
+        )
         for i in range(3):
-            _, expected = ref.online_lambda_return(mdp, pi, episodes=book(episodes[i]),
-                                                   lam=lam, alpha=0.3, gamma=gamma,
-                                                   initial=V0)  # fmt: skip
+            _, expected = ref.online_lambda_return(
+                mdp, pi, episodes=book(episodes[i]), lam=lam, alpha=0.3, gamma=gamma, initial=V0
+            )
             np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-10)
 
 
@@ -199,12 +251,22 @@ def test_n_step_td_is_the_book_algorithm(n, gamma, max_steps):
     pi = rl.policy.uniform(mdp)
     V0 = start_values(mdp, 3)
     episodes = replay(mdp, pi, episodes=4, runs=4, seed=7, max_steps=max_steps)
-    result = rl.td.n_step_prediction(mdp, pi, episodes=4, n=n, alpha=0.4, gamma=gamma,
-                                     initial=V0, max_steps=max_steps, runs=4,
-                                     rng=7)  # fmt: skip
+    result = rl.td.n_step_prediction(
+        mdp,
+        pi,
+        episodes=4,
+        n=n,
+        alpha=0.4,
+        gamma=gamma,
+        initial=V0,
+        max_steps=max_steps,
+        runs=4,
+        rng=7,
+    )
     for i in range(4):
-        _, expected = ref.n_step_td(mdp, pi, episodes=book(episodes[i]), n=n, alpha=0.4,
-                                    gamma=gamma, initial=V0)  # fmt: skip
+        _, expected = ref.n_step_td(
+            mdp, pi, episodes=book(episodes[i]), n=n, alpha=0.4, gamma=gamma, initial=V0
+        )
         np.testing.assert_allclose(result.history[i], expected, rtol=0, atol=1e-12)
 
 
@@ -213,8 +275,9 @@ def test_one_step_td_is_td0_bit_for_bit():
     pi = rl.policy.uniform(mdp)
     common = dict(episodes=20, alpha=0.3, gamma=0.95, initial=0.2, runs=6, max_steps=80, rng=8)
     td0 = rl.td.prediction(mdp, pi, **common)
-    np.testing.assert_array_equal(rl.td.n_step_prediction(mdp, pi, n=1, **common).history,
-                                  td0.history)  # fmt: skip
+    np.testing.assert_array_equal(
+        rl.td.n_step_prediction(mdp, pi, n=1, **common).history, td0.history
+    )
     # true online TD(0) is TD(0) too, up to rounding (its arithmetic differs)
     other = rl.td.true_online_prediction(mdp, pi, lam=0.0, **common)
     np.testing.assert_allclose(other.history, td0.history, rtol=0, atol=1e-12)
@@ -224,14 +287,28 @@ def test_the_three_traces_agree_when_no_state_is_revisited_and_differ_otherwise(
     mdp = walk19()
     right = np.tile([0.0, 1.0], (21, 1))  # straight to the right end: never a state twice
     V0 = start_values(mdp, 4)
-    runs = {trace: rl.td.prediction(mdp, right, episodes=3, alpha=0.3, lam=0.9, trace=trace,
-                                    initial=V0, rng=0) for trace in rl.td.TRACES}  # fmt: skip
+    runs = {
+        trace: rl.td.prediction(
+            mdp, right, episodes=3, alpha=0.3, lam=0.9, trace=trace, initial=V0, rng=0
+        )
+        for trace in rl.td.TRACES
+    }
     np.testing.assert_array_equal(runs["accumulating"].V, runs["replacing"].V)
     np.testing.assert_array_equal(runs["accumulating"].V, runs["dutch"].V)
     assert not np.allclose(runs["accumulating"].V, V0)
-    walk = {trace: rl.td.prediction(mdp, rl.policy.uniform(mdp), episodes=3, alpha=0.3,
-                                    lam=0.9, trace=trace, initial=V0, rng=0).V
-            for trace in rl.td.TRACES}  # fmt: skip
+    walk = {
+        trace: rl.td.prediction(
+            mdp,
+            rl.policy.uniform(mdp),
+            episodes=3,
+            alpha=0.3,
+            lam=0.9,
+            trace=trace,
+            initial=V0,
+            rng=0,
+        ).V
+        for trace in rl.td.TRACES
+    }
     assert not np.allclose(walk["accumulating"], walk["replacing"])
     assert not np.allclose(walk["replacing"], walk["dutch"])
 
@@ -270,8 +347,9 @@ def test_example_6_2_td_beats_constant_alpha_mc_on_the_random_walk():
 def test_figure_6_2_batch_td_is_below_batch_mc():
     mdp = walk5()
     pi, true = rl.policy.uniform(mdp), v_pi(mdp)
-    common = dict(episodes=100, alpha=0.001, runs=100, rng=13,
-                  initial=np.where(mdp.terminal, 0.0, 0.5))  # fmt: skip
+    common = dict(
+        episodes=100, alpha=0.001, runs=100, rng=13, initial=np.where(mdp.terminal, 0.0, 0.5)
+    )
     td = rl.td.batch_prediction(mdp, pi, method="td", **common)
     mc = rl.td.batch_prediction(mdp, pi, method="mc", **common)
     assert td.converged.all() and mc.converged.all()
@@ -287,27 +365,30 @@ def test_batch_td_reaches_certainty_equivalence_and_batch_mc_the_sample_averages
     pi = rl.policy.uniform(mdp)
     initial = np.where(mdp.terminal, 0.0, np.linspace(-0.5, 0.5, 21))
     episodes = replay(mdp, pi, episodes=6, runs=3, seed=14)
-    common = dict(episodes=6, alpha=0.005, tol=1e-13, gamma=0.9, initial=initial, runs=3,
-                  rng=14)  # fmt: skip
+    common = dict(episodes=6, alpha=0.005, tol=1e-13, gamma=0.9, initial=initial, runs=3, rng=14)
     td = rl.td.batch_prediction(mdp, pi, method="td", **common)
     mc = rl.td.batch_prediction(mdp, pi, method="mc", **common)
     assert td.converged.all() and mc.converged.all()
     for i in range(3):
         for e in (0, 2, 5):
             batch = episodes[i][: e + 1]
-            np.testing.assert_allclose(td.history[i, e + 1],
-                                       certainty_equivalence(batch, 21, 0.9, initial),
-                                       rtol=0, atol=1e-8)  # fmt: skip
-            np.testing.assert_allclose(mc.history[i, e + 1],
-                                       sample_averages(batch, 21, 0.9, initial),
-                                       rtol=0, atol=1e-8)  # fmt: skip
+            np.testing.assert_allclose(
+                td.history[i, e + 1],
+                certainty_equivalence(batch, 21, 0.9, initial),
+                rtol=0,
+                atol=1e-8,
+            )
+            np.testing.assert_allclose(
+                mc.history[i, e + 1], sample_averages(batch, 21, 0.9, initial), rtol=0, atol=1e-8
+            )
 
 
 def test_batch_non_convergence_and_divergence_are_data():
     mdp = walk5()
     pi = rl.policy.uniform(mdp)
-    capped = rl.td.batch_prediction(mdp, pi, episodes=4, alpha=0.001, max_sweeps=5, runs=3,
-                                    initial=0.5, rng=0)  # fmt: skip
+    capped = rl.td.batch_prediction(
+        mdp, pi, episodes=4, alpha=0.001, max_sweeps=5, runs=3, initial=0.5, rng=0
+    )
     assert capped.sweeps.shape == capped.converged.shape == (3, 4)
     assert not capped.converged.any() and np.all(capped.sweeps == 5)
     with warnings.catch_warnings():
@@ -350,11 +431,13 @@ def test_truncated_episodes_bootstrap_from_their_last_state():
     right = np.tile([0.0, 1.0], (21, 1))
     initial = np.linspace(-1.0, 1.0, 21)
     common = dict(episodes=2, alpha=1.0, initial=initial, max_steps=1, rng=0)
-    for result in (rl.td.prediction(mdp, right, **common),
-                   rl.td.prediction(mdp, right, lam=0.5, **common),
-                   rl.td.n_step_prediction(mdp, right, n=3, **common),
-                   rl.td.lambda_return_prediction(mdp, right, lam=0.5, **common),
-                   rl.td.true_online_prediction(mdp, right, lam=0.5, **common)):  # fmt: skip
+    for result in (
+        rl.td.prediction(mdp, right, **common),
+        rl.td.prediction(mdp, right, lam=0.5, **common),
+        rl.td.n_step_prediction(mdp, right, n=3, **common),
+        rl.td.lambda_return_prediction(mdp, right, lam=0.5, **common),
+        rl.td.true_online_prediction(mdp, right, lam=0.5, **common),
+    ):
         assert np.all(result.lengths == 1) and np.all(result.returns == 0)
         # one step from 10 to 11, cut: with alpha = 1, V(10) becomes V(11), not 0
         assert result.V[10] == pytest.approx(initial[11])
@@ -362,16 +445,18 @@ def test_truncated_episodes_bootstrap_from_their_last_state():
         np.testing.assert_array_equal(np.delete(result.V, 10), np.delete(start, 10))
 
 
-@pytest.mark.parametrize("method, kw", [
-    (rl.td.prediction, dict(lam=1.0)),
-    (rl.td.lambda_return_prediction, dict(lam=1.0, summed=True)),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "method, kw",
+    [
+        (rl.td.prediction, dict(lam=1.0)),
+        (rl.td.lambda_return_prediction, dict(lam=1.0, summed=True)),
+    ],
+)
 def test_a_divergent_step_size_finishes_with_large_errors_as_data(method, kw):
     mdp = walk19()
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no overflow warnings either
-        result = method(mdp, rl.policy.uniform(mdp), episodes=10, alpha=1.0, runs=10, rng=0,
-                        **kw)  # fmt: skip
+        result = method(mdp, rl.policy.uniform(mdp), episodes=10, alpha=1.0, runs=10, rng=0, **kw)
     with np.errstate(over="ignore", invalid="ignore"):
         error = result.rms_error(v_pi(mdp), ~mdp.terminal)
     assert np.all(np.isfinite(error[:, 0]))
@@ -389,29 +474,53 @@ def test_a_gymnasium_environment_is_learned_through_the_same_loop():
 
 
 # ---------------------------------------------------------------------- bad input
-@pytest.mark.parametrize("call, error, match", [
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.0), ValueError, "alpha"),
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=1.5), ValueError, "alpha"),
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, lam=-0.1), ValueError, "lam"),
-    (lambda m, p: rl.td.true_online_prediction(m, p, episodes=5, alpha=0.1, lam=1.2),
-     ValueError, "lam"),
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, lam=0.5, trace="accumulate"),
-     ValueError, "did you mean 'accumulating'"),
-    (lambda m, p: rl.td.n_step_prediction(m, p, episodes=5, n=0, alpha=0.1), ValueError, "n "),
-    (lambda m, p: rl.td.n_step_prediction(m, p, episodes=5, n=2.5, alpha=0.1), TypeError,
-     "n must be an integer"),
-    (lambda m, p: rl.td.batch_prediction(m, p, episodes=5, alpha=0.1, method="tdd"),
-     ValueError, "did you mean 'td'"),
-    (lambda m, p: rl.td.batch_prediction(m, p, episodes=5, alpha=0.1, tol=0), ValueError,
-     "tol"),
-    (lambda m, p: rl.td.lambda_return_prediction(m, p, episodes=0, lam=0.5, alpha=0.1),
-     ValueError, "episodes"),
-    (lambda m, p: rl.td.prediction(m, p[:, :1], episodes=5, alpha=0.1), ValueError, "shape"),
-    (lambda m, p: rl.td.prediction(m, p * 2, episodes=5, alpha=0.1), ValueError, "sum"),
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, initial=np.zeros(3)),
-     ValueError, "initial"),
-    (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, runs=0), ValueError, "runs"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "call, error, match",
+    [
+        (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.0), ValueError, "alpha"),
+        (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=1.5), ValueError, "alpha"),
+        (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, lam=-0.1), ValueError, "lam"),
+        (
+            lambda m, p: rl.td.true_online_prediction(m, p, episodes=5, alpha=0.1, lam=1.2),
+            ValueError,
+            "lam",
+        ),
+        (
+            lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, lam=0.5, trace="accumulate"),
+            ValueError,
+            "did you mean 'accumulating'",
+        ),
+        (lambda m, p: rl.td.n_step_prediction(m, p, episodes=5, n=0, alpha=0.1), ValueError, "n "),
+        (
+            lambda m, p: rl.td.n_step_prediction(m, p, episodes=5, n=2.5, alpha=0.1),
+            TypeError,
+            "n must be an integer",
+        ),
+        (
+            lambda m, p: rl.td.batch_prediction(m, p, episodes=5, alpha=0.1, method="tdd"),
+            ValueError,
+            "did you mean 'td'",
+        ),
+        (
+            lambda m, p: rl.td.batch_prediction(m, p, episodes=5, alpha=0.1, tol=0),
+            ValueError,
+            "tol",
+        ),
+        (
+            lambda m, p: rl.td.lambda_return_prediction(m, p, episodes=0, lam=0.5, alpha=0.1),
+            ValueError,
+            "episodes",
+        ),
+        (lambda m, p: rl.td.prediction(m, p[:, :1], episodes=5, alpha=0.1), ValueError, "shape"),
+        (lambda m, p: rl.td.prediction(m, p * 2, episodes=5, alpha=0.1), ValueError, "sum"),
+        (
+            lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, initial=np.zeros(3)),
+            ValueError,
+            "initial",
+        ),
+        (lambda m, p: rl.td.prediction(m, p, episodes=5, alpha=0.1, runs=0), ValueError, "runs"),
+    ],
+)
 def test_bad_input_is_refused_with_a_clear_message(call, error, match):
     mdp = walk5()
     with pytest.raises(error, match=match):

@@ -132,8 +132,8 @@ class Episodes:
         self.env = env
         self.episodes = check_count("episodes", episodes)
         self.runs = check_count("runs", runs)
-        self.max_steps = DEFAULT_MAX_STEPS if max_steps is None else check_count(
-            "max_steps", max_steps
+        self.max_steps = (
+            DEFAULT_MAX_STEPS if max_steps is None else check_count("max_steps", max_steps)
         )
         self.rng = rng
         self.run = np.arange(self.runs)
@@ -148,8 +148,9 @@ class Episodes:
         self._active = readonly(np.ones(self.runs, dtype=bool))
         self._none = readonly(np.zeros(self.runs, dtype=bool))  # ``done`` of a tick where none ends
         self._running = True
-        self._bar = tqdm(total=self.runs * self.episodes, unit="episode", leave=False,
-                         disable=not progress)  # fmt: skip
+        self._bar = tqdm(
+            total=self.runs * self.episodes, unit="episode", leave=False, disable=not progress
+        )
         # A FiniteMDP is sampled directly, after one cheap check of the whole batch.
         self._allowed = env.allowed.ravel() if isinstance(env, FiniteMDP) else None
         self._stateful = isinstance(env, StatefulSimulator)

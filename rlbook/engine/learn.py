@@ -48,8 +48,14 @@ class Setup:
 
     def episodes_loop(self) -> Episodes:
         """A fresh lockstep loop over this call's runs and episodes."""
-        return Episodes(self.env, episodes=self.episodes, runs=self.runs,
-                        max_steps=self.max_steps, rng=self.rng, progress=self.progress)  # fmt: skip
+        return Episodes(
+            self.env,
+            episodes=self.episodes,
+            runs=self.runs,
+            max_steps=self.max_steps,
+            rng=self.rng,
+            progress=self.progress,
+        )
 
 
 def setup(
@@ -98,12 +104,16 @@ def setup(
         gamma = loop.gamma if isinstance(loop, Discounted) else 1.0
     seed = seed_of(rng)
     return Setup(
-        env=loop, runs=1 if count is None else count, squeeze=count is None,
-        gamma=check_gamma(gamma), rng=check_rng(rng), seed=seed,
+        env=loop,
+        runs=1 if count is None else count,
+        squeeze=count is None,
+        gamma=check_gamma(gamma),
+        rng=check_rng(rng),
+        seed=seed,
         episodes=check_count("episodes", episodes),
         max_steps=None if max_steps is None else check_count("max_steps", max_steps),
         progress=bool(progress),
-    )  # fmt: skip
+    )
 
 
 def initial_table(name: str, initial: Any, shape: tuple[int, ...], runs: int) -> np.ndarray:
@@ -134,8 +144,9 @@ def epsilon_at(epsilon: Epsilon, episode: np.ndarray) -> np.ndarray | float:
         return epsilon
     value = np.broadcast_to(np.asarray(epsilon(episode), dtype=float), episode.shape)
     if np.any((value < 0) | (value > 1) | ~np.isfinite(value)):
-        raise ValueError(f"the epsilon schedule gave {value[(value < 0) | (value > 1)][:3]}, "
-                         f"outside [0, 1]")  # fmt: skip
+        raise ValueError(
+            f"the epsilon schedule gave {value[(value < 0) | (value > 1)][:3]}, outside [0, 1]"
+        )
     return value
 
 
@@ -158,8 +169,11 @@ def choose_epsilon_greedy(
     a = _policy.greedy_action(q, mask, rng)
     explore = (rng.random(q.shape[0]) < epsilon).nonzero()[0]
     if explore.size:
-        a[explore] = (rng.integers(q.shape[1], size=explore.size) if mask is None
-                      else _policy.random_action(mask[explore], rng))  # fmt: skip
+        a[explore] = (
+            rng.integers(q.shape[1], size=explore.size)
+            if mask is None
+            else _policy.random_action(mask[explore], rng)
+        )
     return a
 
 
@@ -248,8 +262,9 @@ class Table:
         """``values[run, s, a]`` for every run (or for ``runs``): shape (n,)."""
         return self.values.reshape(-1).take(self.index(s, runs) * self.n_actions + a)
 
-    def add(self, s: np.ndarray, a: np.ndarray, x: np.ndarray,
-            runs: np.ndarray | None = None) -> None:  # fmt: skip
+    def add(
+        self, s: np.ndarray, a: np.ndarray, x: np.ndarray, runs: np.ndarray | None = None
+    ) -> None:
         """``values[run, s, a] += x`` for every run (or for ``runs``, each at most once)."""
         self.values.reshape(-1)[self.index(s, runs) * self.n_actions + a] += x
 
@@ -293,8 +308,14 @@ def next_actions(Q: Table, behave: Behaviour, loop: Episodes, step: Transition) 
     return a_next, q_next, a_boot, q
 
 
-def first_actions(a: np.ndarray, Q: Table, behave: Behaviour, loop: Episodes, step: Transition,
-                  q_before: np.ndarray) -> np.ndarray:  # fmt: skip
+def first_actions(
+    a: np.ndarray,
+    Q: Table,
+    behave: Behaviour,
+    loop: Episodes,
+    step: Transition,
+    q_before: np.ndarray,
+) -> np.ndarray:
     """``a``, where each run whose episode just ended acts from Q after that episode's updates.
 
     "Initialize S; choose A from S using the policy derived from Q": the first action of an
@@ -321,8 +342,6 @@ def squeeze(value: Any, setup: Setup) -> Any:
     return value
 
 
-
-
 def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: Setup):
     """Package a control method's tables and its loop's records.
 
@@ -344,16 +363,20 @@ def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: 
     ControlResult
     """
     return ControlResult(
-        method=method, params=dict(params), Q=squeeze(Q, s), returns=squeeze(loop.returns, s),
-        lengths=squeeze(loop.lengths, s), truncated=squeeze(loop.truncated, s),
-        allowed=np.asarray(s.env.allowed), seed=s.seed,
-    )  # fmt: skip
+        method=method,
+        params=dict(params),
+        Q=squeeze(Q, s),
+        returns=squeeze(loop.returns, s),
+        lengths=squeeze(loop.lengths, s),
+        truncated=squeeze(loop.truncated, s),
+        allowed=np.asarray(s.env.allowed),
+        seed=s.seed,
+    )
 
 
-
-
-def prediction_result(method: str, params: dict, V: np.ndarray, history: np.ndarray,
-                      loop: Episodes, s: Setup) -> PredictionResult:  # fmt: skip
+def prediction_result(
+    method: str, params: dict, V: np.ndarray, history: np.ndarray, loop: Episodes, s: Setup
+) -> PredictionResult:
     """Package a prediction method's estimates and its loop's records.
 
     Parameters
@@ -376,9 +399,14 @@ def prediction_result(method: str, params: dict, V: np.ndarray, history: np.ndar
     PredictionResult
     """
     return PredictionResult(
-        method=method, params=dict(params), V=squeeze(V, s), history=squeeze(history, s),
-        returns=squeeze(loop.returns, s), lengths=squeeze(loop.lengths, s), seed=s.seed,
-    )  # fmt: skip
+        method=method,
+        params=dict(params),
+        V=squeeze(V, s),
+        history=squeeze(history, s),
+        returns=squeeze(loop.returns, s),
+        lengths=squeeze(loop.lengths, s),
+        seed=s.seed,
+    )
 
 
 def policy_actions(policy: np.ndarray, s: np.ndarray, rng: np.random.Generator) -> np.ndarray:

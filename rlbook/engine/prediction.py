@@ -54,11 +54,28 @@ class PredictionLoop:
         The discount in use.
     """
 
-    def __init__(self, env: Any, policy: Any, *, episodes: int, gamma: float | None,
-                 initial: Any, max_steps: int | None, runs: int | None, rng: RNGLike,
-                 progress: bool = False):  # fmt: skip
-        self.setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                                  max_steps=max_steps, progress=progress)  # fmt: skip
+    def __init__(
+        self,
+        env: Any,
+        policy: Any,
+        *,
+        episodes: int,
+        gamma: float | None,
+        initial: Any,
+        max_steps: int | None,
+        runs: int | None,
+        rng: RNGLike,
+        progress: bool = False,
+    ):
+        self.setup = _learn.setup(
+            env,
+            episodes=episodes,
+            runs=runs,
+            rng=rng,
+            gamma=gamma,
+            max_steps=max_steps,
+            progress=progress,
+        )
         self.env = self.setup.env
         self.policy = check_policy(self.env, policy)
         self.gamma = self.setup.gamma
@@ -112,8 +129,7 @@ class PredictionLoop:
         PredictionResult
         """
         params = {**params, "gamma": self.gamma}
-        return _learn.prediction_result(method, params, self.V, self.history, self.sim,
-                                        self.setup)  # fmt: skip
+        return _learn.prediction_result(method, params, self.V, self.history, self.sim, self.setup)
 
 
 def quiet() -> Any:
@@ -154,8 +170,9 @@ def backward_sum(c: np.ndarray, beta: float) -> np.ndarray:
     return y
 
 
-def apply_in_order(V: np.ndarray, run: np.ndarray, s: np.ndarray, G: np.ndarray,
-                   alpha: float) -> None:  # fmt: skip
+def apply_in_order(
+    V: np.ndarray, run: np.ndarray, s: np.ndarray, G: np.ndarray, alpha: float
+) -> None:
     """The updates V(run_i, s_i) <- V(run_i, s_i) + alpha [G_i - V(run_i, s_i)], i = 0, 1, ...
 
     applied one after the other, as the book's loop does, but in a few vectorised steps: an

@@ -39,6 +39,7 @@ from rlbook.engine.learn import Table
 #: The kinds of eligibility trace (section 12.7; dutch: section 12.6).
 TRACES = ("accumulating", "replacing", "dutch")
 
+
 def bump(z: np.ndarray, trace: str, alpha: float, unit: float | np.ndarray = 1.0) -> np.ndarray:
     """The trace of the pair (or state) just visited, from its decayed value ``z``.
 

@@ -75,8 +75,9 @@ class EpisodeBuffer:
         self.S = np.pad(self.S, ((0, 0), (0, pad)))
         self.A = np.pad(self.A, ((0, 0), (0, pad)))
         self.R = np.pad(self.R, ((0, 0), (0, pad)))
-        self.extra = {k: np.pad(v, ((0, 0), (0, pad)), constant_values=1.0)
-                      for k, v in self.extra.items()}  # fmt: skip
+        self.extra = {
+            k: np.pad(v, ((0, 0), (0, pad)), constant_values=1.0) for k, v in self.extra.items()
+        }
 
     def write(self, step: Transition, **extra: np.ndarray) -> None:
         """Store S_t, A_t, R_{t+1} (and the ``extra`` fields) of every run at its column t.

@@ -97,40 +97,50 @@ def state_tables(env: Any, initial: Any, runs: int) -> tuple[np.ndarray, np.ndar
 def exploring_env(env: Any, starts: Sequence[Hashable] | None) -> Any:
     """``env`` starting every episode uniformly in ``starts`` (all non-terminal states)."""
     if not hasattr(env, "with_initial"):
-        raise TypeError(f"exploring starts choose each episode's start state, which needs a "
-                        f"FiniteMDP; got {type(env).__name__}")  # fmt: skip
+        raise TypeError(
+            f"exploring starts choose each episode's start state, which needs a "
+            f"FiniteMDP; got {type(env).__name__}"
+        )
     if starts is None:
         index = np.flatnonzero(~env.terminal)
     else:
         index = np.unique(state_indices(env, starts, "starts"))
         if env.terminal[index].any():
             bad = index[env.terminal[index]][0]
-            raise ValueError(f"starts: state {env.state_labels[bad]!r} is terminal; an "
-                             f"episode cannot start there")  # fmt: skip
+            raise ValueError(
+                f"starts: state {env.state_labels[bad]!r} is terminal; an "
+                f"episode cannot start there"
+            )
     dist = np.zeros(env.n_states)
     dist[index] = 1.0 / index.size
     return env.with_initial(dist)
 
 
-def target_actions(Q: np.ndarray, run: np.ndarray, s: np.ndarray,
-                   allowed: np.ndarray | None) -> np.ndarray:  # fmt: skip
+def target_actions(
+    Q: np.ndarray, run: np.ndarray, s: np.ndarray, allowed: np.ndarray | None
+) -> np.ndarray:
     """pi(s) = argmax_a Q(s, a) over A(s), ties to the first such action (a fixed rule)."""
     q = Q[run, s]
     return (q if allowed is None else np.where(allowed[s], q, -np.inf)).argmax(axis=-1)
 
 
-def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray | None,
-                     rng: np.random.Generator) -> Any:  # fmt: skip
+def behaviour_policy(
+    env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray | None, rng: np.random.Generator
+) -> Any:
     """``choose(Q, sim) -> (actions, b(actions | states))`` for off-policy control."""
     mask = np.ones((env.n_states, env.n_actions), bool) if allowed is None else allowed
     if epsilon is not None:
         if behavior is not None:
-            raise ValueError("give behavior or epsilon, not both: epsilon makes the behaviour "
-                             "epsilon-greedy around the target policy")  # fmt: skip
+            raise ValueError(
+                "give behavior or epsilon, not both: epsilon makes the behaviour "
+                "epsilon-greedy around the target policy"
+            )
         epsilon = _learn.check_epsilon(epsilon)
         if not callable(epsilon) and epsilon == 0:
-            raise ValueError("epsilon must be > 0: a greedy behaviour is not soft, so off-policy "
-                             "control could not learn from it")  # fmt: skip
+            raise ValueError(
+                "epsilon must be > 0: a greedy behaviour is not soft, so off-policy "
+                "control could not learn from it"
+            )
         n_allowed = mask.sum(axis=1)
 
         def soft_greedy(Q, loop):
@@ -142,8 +152,11 @@ def behaviour_policy(env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray 
             return a, eps / n_allowed[loop.s] + (1 - eps) * (a == pi)
 
         return soft_greedy
-    b = mask / mask.sum(axis=1, keepdims=True) if behavior is None else _policy.check_policy(
-        env, behavior, "behavior policy")
+    b = (
+        mask / mask.sum(axis=1, keepdims=True)
+        if behavior is None
+        else _policy.check_policy(env, behavior, "behavior policy")
+    )
     check_soft(env, b, mask)
 
     def fixed(Q, loop):

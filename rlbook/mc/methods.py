@@ -37,19 +37,35 @@ __all__ = [
 ]
 
 
-
-
-def _result(method: str, params: dict, V: np.ndarray, weights: np.ndarray, record: History,
-            loop: Any, setup: _learn.Setup) -> MCPredictionResult:  # fmt: skip
+def _result(
+    method: str,
+    params: dict,
+    V: np.ndarray,
+    weights: np.ndarray,
+    record: History,
+    loop: Any,
+    setup: _learn.Setup,
+) -> MCPredictionResult:
     base = _learn.prediction_result(method, params, V, record.array, loop, setup)
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
-    return MCPredictionResult(**fields, weights=_learn.squeeze(weights, setup),
-                              truncated=_learn.squeeze(loop.truncated, setup))  # fmt: skip
+    return MCPredictionResult(
+        **fields,
+        weights=_learn.squeeze(weights, setup),
+        truncated=_learn.squeeze(loop.truncated, setup),
+    )
 
 
 # ---------------------------------------------------------------------- backward passes
-def _average_returns(X: np.ndarray, N: np.ndarray, n_keys: int, ep: Finished, keys: np.ndarray,
-                     visit: np.ndarray, gamma: float, alpha: float | None) -> None:  # fmt: skip
+def _average_returns(
+    X: np.ndarray,
+    N: np.ndarray,
+    n_keys: int,
+    ep: Finished,
+    keys: np.ndarray,
+    visit: np.ndarray,
+    gamma: float,
+    alpha: float | None,
+) -> None:
     """The MC backward pass over finished episodes, updating the tables X and N in place.
 
     For t = T-1, ..., 0, with x = keys[t] (a state, or a state-action pair):
@@ -71,9 +87,16 @@ def _average_returns(X: np.ndarray, N: np.ndarray, n_keys: int, ep: Finished, ke
         X[x] += counted * step * (G - X[x])
 
 
-def _importance_returns(V: np.ndarray, weight: np.ndarray, n_states: int, ep: Finished,
-                        visit: np.ndarray, rho: np.ndarray, gamma: float,
-                        weighted: bool) -> None:  # fmt: skip
+def _importance_returns(
+    V: np.ndarray,
+    weight: np.ndarray,
+    n_states: int,
+    ep: Finished,
+    visit: np.ndarray,
+    rho: np.ndarray,
+    gamma: float,
+    weighted: bool,
+) -> None:
     """Off-policy MC prediction, incremental (sections 5.5-5.6), updating V in place.
 
     For t = T-1, ..., 0, with rho_t = pi(A_t | S_t) / b(A_t | S_t):
@@ -101,8 +124,14 @@ def _importance_returns(V: np.ndarray, weight: np.ndarray, n_states: int, ep: Fi
             V[x] += counted * (W * G - V[x]) / np.maximum(weight[x], 1.0)
 
 
-def _greedy_target_returns(Q: np.ndarray, C: np.ndarray, ep: Finished, b: np.ndarray,
-                           gamma: float, allowed: np.ndarray | None) -> None:  # fmt: skip
+def _greedy_target_returns(
+    Q: np.ndarray,
+    C: np.ndarray,
+    ep: Finished,
+    b: np.ndarray,
+    gamma: float,
+    allowed: np.ndarray | None,
+) -> None:
     """Off-policy MC control with weighted importance sampling (section 5.7), in place.
 
     For t = T-1, ..., 0, while W > 0:
@@ -202,8 +231,15 @@ def prediction(
     >>> result.V.shape, result.history.shape
     ((3, 7), (3, 101, 7))
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi = _policy.check_policy(env, policy, "policy")
     alpha, first_visit = check_alpha(alpha), check_flag("first_visit", first_visit)
@@ -299,16 +335,22 @@ def off_policy_prediction(
     >>> float(result.V[3])  # every return of the always-right policy is 1
     1.0
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     env, gamma, rng = setup.env, setup.gamma, setup.rng
     pi, b = (
         _policy.check_policy(env, target, "target policy"),
         _policy.check_policy(env, behavior, "behavior policy"),
     )
     check_coverage(env, pi, b)
-    weighted, first_visit = check_flag("weighted", weighted), check_flag("first_visit",
-                                                                           first_visit)
+    weighted, first_visit = check_flag("weighted", weighted), check_flag("first_visit", first_visit)
     ratio = np.divide(pi, b, out=np.zeros_like(pi), where=b > 0)  # rho = pi(a|s) / b(a|s)
     V, weight = state_tables(env, initial, setup.runs)
     record = History(V, setup.episodes, history_states(env, history, setup.runs, setup.episodes))
@@ -321,8 +363,9 @@ def off_policy_prediction(
             ep = buffer.take(step)
             visit = first_visits(ep.S, ep.valid, S) if first_visit else ep.valid
             rho = np.where(ep.valid, ratio[ep.S, ep.A], 1.0)
-            _importance_returns(V.reshape(-1), weight.reshape(-1), S, ep, visit, rho, gamma,
-                                weighted)  # fmt: skip
+            _importance_returns(
+                V.reshape(-1), weight.reshape(-1), S, ep, visit, rho, gamma, weighted
+            )
             record.write(V, step)
     params = {"weighted": weighted, "first_visit": first_visit, "gamma": gamma}
     return _result("off_policy_prediction", params, V, weight, record, loop, setup)
@@ -348,8 +391,9 @@ def _first_visit_control(setup: _learn.Setup, Q: np.ndarray, choose: Any) -> Any
             ep = buffer.take(step)
             pair = ep.S * A + ep.A
             first = first_visits(pair, ep.valid, S * A)
-            _average_returns(Q.reshape(-1), N.reshape(-1), S * A, ep, pair, first, setup.gamma,
-                             None)  # fmt: skip
+            _average_returns(
+                Q.reshape(-1), N.reshape(-1), S * A, ep, pair, first, setup.gamma, None
+            )
     return loop
 
 
@@ -412,8 +456,15 @@ def exploring_starts(
     >>> walk.action_labels[int(result.Q[3].argmax())]
     'right'
     """
-    setup = _learn.setup(exploring_env(env, starts), episodes=episodes, runs=runs, rng=rng,
-                      gamma=gamma, max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        exploring_env(env, starts),
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     env, rng = setup.env, setup.rng
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
@@ -481,8 +532,15 @@ def on_policy_control(
     >>> result.Q.shape, result.returns.shape
     ((2, 16, 4), (2, 50))
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     env, rng = setup.env, setup.rng
     epsilon = _learn.check_epsilon(epsilon)
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
@@ -568,8 +626,15 @@ def off_policy_control(
     >>> result.Q.argmax(axis=1)[:3].tolist()  # right, left (the switched state), right
     [1, 0, 1]
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     env, rng = setup.env, setup.rng
     S, A = env.n_states, env.n_actions
     allowed = _learn.action_mask(env)
@@ -584,6 +649,11 @@ def off_policy_control(
         if step.done.any():
             ep = buffer.take(step)
             _greedy_target_returns(Q, C, ep, ep.extra["b"], setup.gamma, allowed)
-    params = {"behavior": "epsilon-greedy" if epsilon is not None else (
-        "uniform" if behavior is None else "given"), "epsilon": epsilon, "gamma": setup.gamma}
+    params = {
+        "behavior": "epsilon-greedy"
+        if epsilon is not None
+        else ("uniform" if behavior is None else "given"),
+        "epsilon": epsilon,
+        "gamma": setup.gamma,
+    }
     return _learn.control_result("off_policy_control", params, Q, loop, setup)

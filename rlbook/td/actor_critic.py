@@ -22,8 +22,6 @@ from rlbook.results import ActorCriticResult
 __all__ = ["ActorCriticResult", "actor_critic"]
 
 
-
-
 def actor_critic(
     env: Any,
     *,
@@ -86,8 +84,15 @@ def actor_critic(
     >>> result.theta.shape, result.V.shape, result.policy.shape
     ((4, 16, 4), (4, 16), (4, 16, 4))
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     alpha_theta = _learn.check_alpha(alpha_theta, "alpha_theta")
     alpha_w = _learn.check_alpha(alpha_w, "alpha_w")
     env, gamma, rng = setup.env, setup.gamma, setup.rng
@@ -110,8 +115,13 @@ def actor_critic(
         theta.add_rows(step.s, alpha_theta * delta[:, None] * grad)  # the actor: theta(S, .) += ...
     params = {"alpha_theta": alpha_theta, "alpha_w": alpha_w, "gamma": gamma}
     return ActorCriticResult(
-        method="actor_critic", params=params, theta=_learn.squeeze(theta.table(), setup),
-        V=_learn.squeeze(V, setup), returns=_learn.squeeze(loop.returns, setup),
-        lengths=_learn.squeeze(loop.lengths, setup), truncated=_learn.squeeze(loop.truncated, setup),
-        allowed=np.asarray(env.allowed), seed=setup.seed,
-    )  # fmt: skip
+        method="actor_critic",
+        params=params,
+        theta=_learn.squeeze(theta.table(), setup),
+        V=_learn.squeeze(V, setup),
+        returns=_learn.squeeze(loop.returns, setup),
+        lengths=_learn.squeeze(loop.lengths, setup),
+        truncated=_learn.squeeze(loop.truncated, setup),
+        allowed=np.asarray(env.allowed),
+        seed=setup.seed,
+    )

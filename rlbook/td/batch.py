@@ -26,8 +26,6 @@ from rlbook.results import BatchPredictionResult
 BATCH_METHODS = ("mc", "td")
 
 
-
-
 def batch_prediction(
     env: Any,
     policy: Any,
@@ -109,8 +107,17 @@ def batch_prediction(
     >>> bool(result.converged.all()), result.history.shape
     (True, (21, 7))
     """
-    loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    loop = PredictionLoop(
+        env,
+        policy,
+        episodes=episodes,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
     alpha = check_alpha(alpha)
     if method not in BATCH_METHODS:
         raise unknown_name("method", method, BATCH_METHODS)
@@ -138,8 +145,9 @@ def batch_prediction(
             N += np.bincount(state, minlength=N.size)
             total += np.bincount(state, r[k, i], minlength=N.size)
             if method == "td":
-                C = C + sp.csr_matrix((~terminated[k, i] * 1.0, (state, i * S + s_next[k, i])),
-                                      shape=C.shape)  # fmt: skip
+                C = C + sp.csr_matrix(
+                    (~terminated[k, i] * 1.0, (state, i * S + s_next[k, i])), shape=C.shape
+                )
             # the sum of a sweep's increments is  alpha (total - N V)  (+ alpha gamma C V: TD)
             step, decay, bootstrap = alpha * total, alpha * N, (alpha * gamma) * C
             going = np.ones(runs_, dtype=bool)
@@ -160,8 +168,11 @@ def batch_prediction(
     base = loop.result("batch_prediction", params)
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
     squeeze = loop.setup.squeeze
-    return BatchPredictionResult(**fields, sweeps=sweeps[0] if squeeze else sweeps,
-                                 converged=converged[0] if squeeze else converged)  # fmt: skip
+    return BatchPredictionResult(
+        **fields,
+        sweeps=sweeps[0] if squeeze else sweeps,
+        converged=converged[0] if squeeze else converged,
+    )
 
 
 def _returns(r: np.ndarray, done: np.ndarray, gamma: float) -> np.ndarray:

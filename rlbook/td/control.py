@@ -24,8 +24,7 @@ from rlbook.engine.traces import TRACES, TracedTable, check_trace
 from rlbook.policy import greedy_action
 from rlbook.results import ControlResult, DoubleQResult
 
-__all__ = ["TRACES", "DoubleQResult", "double_q_learning", "expected_sarsa", "q_learning",
-           "sarsa"]  # fmt: skip
+__all__ = ["TRACES", "DoubleQResult", "double_q_learning", "expected_sarsa", "q_learning", "sarsa"]
 
 
 # ---------------------------------------------------------------------- Sarsa
@@ -96,18 +95,34 @@ def sarsa(
     >>> result.Q.shape, result.returns.shape
     ((16, 4), (200,))
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
-    Q, loop = _sarsa(setup, alpha=alpha, epsilon=epsilon, lam=lam, trace=trace, initial=initial,
-                    traces=lam > 0)  # fmt: skip
+    Q, loop = _sarsa(
+        setup, alpha=alpha, epsilon=epsilon, lam=lam, trace=trace, initial=initial, traces=lam > 0
+    )
     params = {"alpha": alpha, "epsilon": epsilon, "lam": lam, "trace": trace, "gamma": setup.gamma}
     return _learn.control_result("sarsa", params, Q, loop, setup)
 
 
-def _sarsa(setup: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, trace: str,
-           initial: Any, traces: bool) -> tuple[np.ndarray, Episodes]:  # fmt: skip
+def _sarsa(
+    setup: _learn.Setup,
+    *,
+    alpha: float,
+    epsilon: Epsilon,
+    lam: float,
+    trace: str,
+    initial: Any,
+    traces: bool,
+) -> tuple[np.ndarray, Episodes]:
     """The loop of :func:`sarsa`; ``traces`` (lam > 0 in the public function) selects the
     update with eligibility traces, which at lam = 0 gives one-step Sarsa's numbers."""
     env, gamma, rng = setup.env, setup.gamma, setup.rng
@@ -135,12 +150,20 @@ def _sarsa(setup: _learn.Setup, *, alpha: float, epsilon: Epsilon, lam: float, t
 
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
-def _off_policy_control(env, backup, name, *, episodes, alpha, epsilon, gamma, initial,
-                        max_steps, runs, rng, progress) -> ControlResult:  # fmt: skip
+def _off_policy_control(
+    env, backup, name, *, episodes, alpha, epsilon, gamma, initial, max_steps, runs, rng, progress
+) -> ControlResult:
     """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up
     ``backup(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
     gamma, rng, env = setup.gamma, setup.rng, setup.env
     Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs))
@@ -220,9 +243,20 @@ def q_learning(
     ControlResult
         ``Q``, per-episode ``returns`` and ``lengths``; ``V`` and ``policy`` as properties.
     """
-    return _off_policy_control(env, _max_value, "q_learning", episodes=episodes, alpha=alpha,
-                               epsilon=epsilon, gamma=gamma, initial=initial,
-                               max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    return _off_policy_control(
+        env,
+        _max_value,
+        "q_learning",
+        episodes=episodes,
+        alpha=alpha,
+        epsilon=epsilon,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
 
 
 def expected_sarsa(
@@ -270,9 +304,20 @@ def expected_sarsa(
     ControlResult
         ``Q``, per-episode ``returns`` and ``lengths``; ``V`` and ``policy`` as properties.
     """
-    return _off_policy_control(env, _expected_value, "expected_sarsa", episodes=episodes,
-                               alpha=alpha, epsilon=epsilon, gamma=gamma, initial=initial,
-                               max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    return _off_policy_control(
+        env,
+        _expected_value,
+        "expected_sarsa",
+        episodes=episodes,
+        alpha=alpha,
+        epsilon=epsilon,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
 
 
 # ---------------------------------------------------------------------- Double Q-learning
@@ -338,8 +383,15 @@ def double_q_learning(
     >>> result.Q1.shape, result.Q.shape
     ((5, 3, 10), (5, 3, 10))
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     alpha, epsilon = _learn.check_alpha(alpha), _learn.check_epsilon(epsilon)
     gamma, rng, env = setup.gamma, setup.rng, setup.env
     Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)

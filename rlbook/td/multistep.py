@@ -119,8 +119,15 @@ def n_step_sarsa(
     >>> result.Q.shape, bool(result.lengths[:, -10:].mean() < result.lengths[:, :10].mean())
     ((3, 70, 4), True)
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     n, alpha = check_count("n", n), _learn.check_alpha(alpha)
     epsilon = _learn.check_epsilon(epsilon)
     env, gamma, rng = setup.env, setup.gamma, setup.rng
@@ -149,9 +156,19 @@ def n_step_sarsa(
     return _learn.control_result("n_step_sarsa", params, Q.table(), loop, setup)
 
 
-def _finish_episodes(Q: Table, S: _Window, A: _Window, R: _Window, step: Transition,
-                     a_boot: np.ndarray, *, n: int, alpha: float, gamma: float,
-                     powers: np.ndarray) -> None:  # fmt: skip
+def _finish_episodes(
+    Q: Table,
+    S: _Window,
+    A: _Window,
+    R: _Window,
+    step: Transition,
+    a_boot: np.ndarray,
+    *,
+    n: int,
+    alpha: float,
+    gamma: float,
+    powers: np.ndarray,
+) -> None:
     """The n - 1 updates still pending when an episode ends at T, for tau = T - n + 1 .. T - 1.
 
     Each is vectorised over the runs whose episode ended; their G has T - tau rewards, plus
@@ -242,8 +259,15 @@ def q_lambda(
     >>> result.Q.shape
     (16, 4)
     """
-    setup = _learn.setup(env, episodes=episodes, runs=runs, rng=rng, gamma=gamma,
-                      max_steps=max_steps, progress=progress)  # fmt: skip
+    setup = _learn.setup(
+        env,
+        episodes=episodes,
+        runs=runs,
+        rng=rng,
+        gamma=gamma,
+        max_steps=max_steps,
+        progress=progress,
+    )
     alpha, lam = _learn.check_alpha(alpha), check_probability("lam", lam)
     epsilon, trace = _learn.check_epsilon(epsilon), check_trace(trace)
     env, gamma, rng = setup.env, setup.gamma, setup.rng

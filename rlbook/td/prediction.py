@@ -38,6 +38,7 @@ def _visit(z: np.ndarray, run: np.ndarray, s: np.ndarray, trace: str, alpha: flo
     """Add the visit of S to the (already decayed) traces z of every run, in place."""
     z[run, s] = bump(z[run, s], trace, alpha)
 
+
 def prediction(
     env: Any,
     policy: Any,
@@ -117,8 +118,17 @@ def prediction(
     >>> result.V.shape, result.history.shape
     ((7,), (101, 7))
     """
-    loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    loop = PredictionLoop(
+        env,
+        policy,
+        episodes=episodes,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
     alpha, lam = check_alpha(alpha), check_probability("lam", lam)
     trace = check_trace(trace)
     V, run, gamma = loop.V, loop.run, loop.gamma
@@ -214,8 +224,17 @@ def n_step_prediction(
     >>> result.history.shape
     (3, 11, 21)
     """
-    loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    loop = PredictionLoop(
+        env,
+        policy,
+        episodes=episodes,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
     n, alpha = check_count("n", n), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     S_buf = np.zeros((run.size, n), dtype=np.int64)  # S_t and R_{t+1} of tick k: slot k % n
@@ -332,8 +351,17 @@ def lambda_return_prediction(
     >>> bool(0 < result.V[3] < 1)
     True
     """
-    loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    loop = PredictionLoop(
+        env,
+        policy,
+        episodes=episodes,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
     lam, alpha = check_probability("lam", lam), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     S = V.shape[1]
@@ -349,8 +377,9 @@ def lambda_return_prediction(
             if summed:  # every increment from the V of the episode's start, added together
                 increment = np.where(in_episode, alpha * (G - V[ended[:, None], s]), 0.0)
                 key = np.arange(ended.size)[:, None] * S + s
-                V[ended] += np.bincount(key.ravel(), increment.ravel(),
-                                        minlength=ended.size * S).reshape(-1, S)  # fmt: skip
+                V[ended] += np.bincount(
+                    key.ravel(), increment.ravel(), minlength=ended.size * S
+                ).reshape(-1, S)
             else:  # V(S_t) <- V(S_t) + alpha [G^lambda_t - V(S_t)] for t = 0 .. T-1, in turn
                 row, col = np.nonzero(in_episode)
                 apply_in_order(V, ended[row], s[row, col], G[row, col], alpha)
@@ -366,13 +395,15 @@ class _EpisodeSteps:
 
     def __init__(self, runs: int):
         self.run = np.arange(runs)
-        self.arrays = {key: np.zeros((runs, 64), float if key == "r" else np.int64)
-                       for key in self.KEYS}  # fmt: skip
+        self.arrays = {
+            key: np.zeros((runs, 64), float if key == "r" else np.int64) for key in self.KEYS
+        }
 
     def store(self, t: Any) -> None:
         if t.t.max() >= self.arrays["r"].shape[1]:
-            self.arrays = {key: np.concatenate([b, np.zeros_like(b)], axis=1)
-                           for key, b in self.arrays.items()}  # fmt: skip
+            self.arrays = {
+                key: np.concatenate([b, np.zeros_like(b)], axis=1) for key, b in self.arrays.items()
+            }
         for key, b in self.arrays.items():
             b[self.run, t.t] = getattr(t, key)
 
@@ -460,8 +491,17 @@ def true_online_prediction(
     >>> result.V.shape
     (2, 7)
     """
-    loop = PredictionLoop(env, policy, episodes=episodes, gamma=gamma, initial=initial,
-                          max_steps=max_steps, runs=runs, rng=rng, progress=progress)  # fmt: skip
+    loop = PredictionLoop(
+        env,
+        policy,
+        episodes=episodes,
+        gamma=gamma,
+        initial=initial,
+        max_steps=max_steps,
+        runs=runs,
+        rng=rng,
+        progress=progress,
+    )
     lam, alpha = check_probability("lam", lam), check_alpha(alpha)
     V, run, gamma = loop.V, loop.run, loop.gamma
     z = np.zeros_like(V)
