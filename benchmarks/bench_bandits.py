@@ -58,19 +58,20 @@ def greedy_action(values: np.ndarray, rng: np.random.Generator) -> int:
 
 
 def loop_epsilon_greedy(
-    steps: int, rng: np.random.Generator, *, epsilon: float, alpha: float | None = None,
+    steps: int,
+    rng: np.random.Generator,
+    *,
+    epsilon: float,
+    alpha: float | None = None,
     initial: float = 0.0,
-) -> np.ndarray:  # fmt: skip
+) -> np.ndarray:
     """One run of epsilon-greedy on a fresh testbed problem; the reward of each step."""
     q_star = rng.normal(0.0, 1.0, K)
     Q = np.full(K, initial)
     N = np.zeros(K)
     rewards = np.empty(steps)
     for t in range(steps):
-        if rng.random() < epsilon:
-            a = int(rng.integers(K))
-        else:
-            a = greedy_action(Q, rng)
+        a = int(rng.integers(K)) if rng.random() < epsilon else greedy_action(Q, rng)
         R = q_star[a] + rng.normal()
         N[a] += 1
         Q[a] += (1.0 / N[a] if alpha is None else alpha) * (R - Q[a])
@@ -210,8 +211,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--skip-study", action="store_true", help="only workload (a)")
     args = parser.parse_args(argv)
 
-    print(f"10-armed testbed, {RUNS} runs x {STEPS} steps; {args.repeats} interleaved repeats, "
-          "medians; the loop is timed on a subset of runs and scaled linearly to 2000")  # fmt: skip
+    print(
+        f"10-armed testbed, {RUNS} runs x {STEPS} steps; {args.repeats} interleaved repeats, "
+        "medians; the loop is timed on a subset of runs and scaled linearly to 2000"
+    )
     print(f"Python {sys.version.split()[0]}, numpy {np.__version__}, {os.cpu_count()} CPUs")
     times, values = interleaved(
         {
@@ -222,8 +225,12 @@ def main(argv: list[str] | None = None) -> None:
     )
     report(
         "(a) Figure 2.2: epsilon-greedy, epsilon = 0, 0.01, 0.1 (3 x 2000 runs)",
-        times, values, RUNS / args.loop_runs, args.loop_runs, "mean reward, eps 0.1",
-    )  # fmt: skip
+        times,
+        values,
+        RUNS / args.loop_runs,
+        args.loop_runs,
+        "mean reward, eps 0.1",
+    )
     if not args.skip_study:
         times, values = interleaved(
             {
@@ -234,9 +241,12 @@ def main(argv: list[str] | None = None) -> None:
         )
         report(
             f"(b) Figure 2.6: parameter study, {len(study_settings())} settings x 2000 runs",
-            times, values, RUNS / args.study_loop_runs, args.study_loop_runs,
+            times,
+            values,
+            RUNS / args.study_loop_runs,
+            args.study_loop_runs,
             "mean reward, all settings",
-        )  # fmt: skip
+        )
     print("reproduce: python benchmarks/bench_bandits.py")
 
 

@@ -47,8 +47,7 @@ def one_state_mdp() -> rl.FiniteMDP:
     P[0, 0], P[0, 1] = [0.9, 0.1], [0.0, 1.0]
     R = np.zeros((2, 2, 2))
     R[0, 0, 1] = 1.0
-    return rl.FiniteMDP.from_arrays(P, R, gamma=1.0, initial=[1.0, 0.0],
-                                    terminal=[False, True])  # fmt: skip
+    return rl.FiniteMDP.from_arrays(P, R, gamma=1.0, initial=[1.0, 0.0], terminal=[False, True])
 
 
 def cases() -> dict:
@@ -61,17 +60,28 @@ def cases() -> dict:
     left = np.array([[1.0, 0.0], [1.0, 0.0]])
     return {
         "Figure 5.1 prediction, 1000 x 500": lambda: rl.mc.prediction(
-            blackjack, pi, episodes=500, runs=1000, rng=0),
+            blackjack, pi, episodes=500, runs=1000, rng=0
+        ),
         "Figure 5.2 exploring starts, 100 x 5000": lambda: rl.mc.exploring_starts(
-            blackjack, episodes=5000, runs=100, starts=decisions, rng=0),
+            blackjack, episodes=5000, runs=100, starts=decisions, rng=0
+        ),
         "Figure 5.3 weighted IS, 100 x 10,000": lambda: rl.mc.off_policy_prediction(
-            game, pi, b, episodes=10_000, runs=100, history=[start], rng=0),
+            game, pi, b, episodes=10_000, runs=100, history=[start], rng=0
+        ),
         "Figure 5.3 ordinary IS, 100 x 10,000": lambda: rl.mc.off_policy_prediction(
-            game, pi, b, episodes=10_000, runs=100, weighted=False, history=[start], rng=0),
+            game, pi, b, episodes=10_000, runs=100, weighted=False, history=[start], rng=0
+        ),
         "Figure 5.4 ordinary IS, 10,000 x 100": lambda: rl.mc.off_policy_prediction(
-            one, left, rl.policy.uniform(one), episodes=100, runs=10_000, weighted=False,
-            history=[0], rng=0),
-    }  # fmt: skip
+            one,
+            left,
+            rl.policy.uniform(one),
+            episodes=100,
+            runs=10_000,
+            weighted=False,
+            history=[0],
+            rng=0,
+        ),
+    }
 
 
 def main(argv: list[str] | None = None) -> None:

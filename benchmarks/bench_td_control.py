@@ -108,8 +108,10 @@ def main(argv: list[str] | None = None) -> None:
     student = steps / cpu
     print(f"gymnasium CliffWalking-v1, one run, Q-learning:     {student / 1e3:6.0f} k steps/s")
     print("x gym: against the random-action loop; x loop: against the Q-learning loop")
-    print(f"{'method':20s} {'steps':>11s} {'CPU s':>7s} {'wall s':>7s} {'M steps/s':>10s} "
-          f"{'x gym':>6s} {'x loop':>6s}")  # fmt: skip
+    print(
+        f"{'method':20s} {'steps':>11s} {'CPU s':>7s} {'wall s':>7s} {'M steps/s':>10s} "
+        f"{'x gym':>6s} {'x loop':>6s}"
+    )
     for name, options in METHODS.items():
         if args.only and name not in args.only:
             continue
@@ -117,14 +119,15 @@ def main(argv: list[str] | None = None) -> None:
         kwargs = {"alpha": 0.5, "epsilon": 0.1} if name != "actor_critic" else {"alpha": 0.5}
 
         def run(method=method, kwargs=kwargs, options=options):
-            return method(mdp, episodes=args.episodes, runs=args.runs, rng=0, **kwargs,
-                          **options)  # fmt: skip
+            return method(mdp, episodes=args.episodes, runs=args.runs, rng=0, **kwargs, **options)
 
         cpu, wall, result = timed(run, args.repeats)
         total = int(result.lengths.sum())
         rate = total / cpu
-        print(f"{name:20s} {total:11d} {cpu:7.2f} {wall:7.2f} {rate / 1e6:10.2f} "
-              f"{rate / reference:6.0f} {rate / student:6.0f}")  # fmt: skip
+        print(
+            f"{name:20s} {total:11d} {cpu:7.2f} {wall:7.2f} {rate / 1e6:10.2f} "
+            f"{rate / reference:6.0f} {rate / student:6.0f}"
+        )
 
 
 if __name__ == "__main__":

@@ -42,30 +42,40 @@ def cases() -> dict:
     walk5 = rl.envs.make("random-walk")
     pi19, pi5 = rl.policy.uniform(walk19), rl.policy.uniform(walk5)
     sweep = dict(episodes=10, runs=100, rng=0)
-    batch = dict(episodes=100, runs=100, alpha=0.001, initial=np.where(walk5.terminal, 0, 0.5),
-                 rng=0)  # fmt: skip
+    batch = dict(
+        episodes=100, runs=100, alpha=0.001, initial=np.where(walk5.terminal, 0, 0.5), rng=0
+    )
     td = rl.td
     return {
         "bare loop, 19-state walk, 100 x 10": lambda: bare_loop(walk19, pi19),
         "Figure 7.2 n-step n=1, 100 x 10": lambda: td.n_step_prediction(
-            walk19, pi19, n=1, alpha=0.4, **sweep),
+            walk19, pi19, n=1, alpha=0.4, **sweep
+        ),
         "Figure 7.2 n-step n=8, 100 x 10": lambda: td.n_step_prediction(
-            walk19, pi19, n=8, alpha=0.4, **sweep),
+            walk19, pi19, n=8, alpha=0.4, **sweep
+        ),
         "Figure 7.2 n-step n=512, 100 x 10": lambda: td.n_step_prediction(
-            walk19, pi19, n=512, alpha=0.4, **sweep),
+            walk19, pi19, n=512, alpha=0.4, **sweep
+        ),
         "Figure 12.3 lambda-return 0.8, 100 x 10": lambda: td.lambda_return_prediction(
-            walk19, pi19, lam=0.8, alpha=0.4, **sweep),
+            walk19, pi19, lam=0.8, alpha=0.4, **sweep
+        ),
         "Figure 12.6 TD(0.8) accumulating, 100 x 10": lambda: td.prediction(
-            walk19, pi19, lam=0.8, alpha=0.4, **sweep),
+            walk19, pi19, lam=0.8, alpha=0.4, **sweep
+        ),
         "Figure 12.8 true online 0.8, 100 x 10": lambda: td.true_online_prediction(
-            walk19, pi19, lam=0.8, alpha=0.4, **sweep),
+            walk19, pi19, lam=0.8, alpha=0.4, **sweep
+        ),
         "Example 6.2 TD(0), 100 x 100": lambda: td.prediction(
-            walk5, pi5, episodes=100, runs=100, alpha=0.1, rng=0),
+            walk5, pi5, episodes=100, runs=100, alpha=0.1, rng=0
+        ),
         "Figure 6.2 batch TD(0), 100 x 100": lambda: td.batch_prediction(
-            walk5, pi5, method="td", **batch),
+            walk5, pi5, method="td", **batch
+        ),
         "Figure 6.2 batch MC, 100 x 100": lambda: td.batch_prediction(
-            walk5, pi5, method="mc", **batch),
-    }  # fmt: skip
+            walk5, pi5, method="mc", **batch
+        ),
+    }
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -19,20 +19,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.collections import PolyCollection
+from matplotlib.image import AxesImage
+from matplotlib.lines import Line2D
+from matplotlib.quiver import Quiver
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+from mpl_toolkits.mplot3d.axes3d import Axes3D
 
-matplotlib.rcParams.setdefault("figure.max_open_warning", 0)
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.collections import PolyCollection  # noqa: E402
-from matplotlib.image import AxesImage  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.quiver import Quiver  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+from rlbook.mdp import FiniteMDP
 
 #: Unit vectors (dx, dy), y pointing up the page, for the action labels of the grid worlds.
+#: Laid out as a table (so ``fmt: skip``): a row per naming of the moves, clockwise.
 DIRECTIONS = {
     "up": (0, 1), "right": (1, 0), "down": (0, -1), "left": (-1, 0),
     "north": (0, 1), "east": (1, 0), "south": (0, -1), "west": (-1, 0),
@@ -48,7 +48,7 @@ def _axes(ax: Axes | None) -> Axes:
 
 
 def value_grid(
-    mdp,
+    mdp: FiniteMDP,
     V: np.ndarray,
     *,
     ax: Axes | None = None,
@@ -92,7 +92,8 @@ def value_grid(
                 color = "black" if v > middle else "white"
                 text = format(v + 0.0, fmt)
                 ax.text(c, r, text, ha="center", va="center", color=color, fontsize=8)
-    _grid_frame(ax, mdp.grid_shape)
+    rows, cols = grid.shape
+    _grid_frame(ax, (rows, cols))
     if title:
         ax.set_title(title)
     return image
@@ -109,7 +110,7 @@ def _grid_frame(ax: Axes, shape: tuple[int, int]) -> None:
 
 
 def policy_arrows(
-    mdp,
+    mdp: FiniteMDP,
     policy: np.ndarray,
     *,
     ax: Axes | None = None,
@@ -143,7 +144,7 @@ def policy_arrows(
         The arrows; ``quiver.N`` is how many were drawn.
     """
     ax = _axes(ax)
-    if mdp.grid_shape is None:
+    if mdp.grid_shape is None or mdp.grid_cells is None:
         raise ValueError(f"{mdp.name} is not a grid world: policy_arrows needs a grid layout")
     policy = np.asarray(policy, dtype=float)
     x, y, u, v = [], [], [], []
@@ -158,9 +159,17 @@ def policy_arrows(
             u.append(dx)
             v.append(dy)
     quiver = ax.quiver(
-        x, y, u, v, angles="uv", scale_units="xy", scale=2.5, color=color, pivot="tail",
+        x,
+        y,
+        u,
+        v,
+        angles="uv",
+        scale_units="xy",
+        scale=2.5,
+        color=color,
+        pivot="tail",
         width=0.012,
-    )  # fmt: skip
+    )
     rows, cols = np.nonzero(mdp.to_grid(mdp.terminal.astype(float)) == 1)
     ax.scatter(cols, rows, marker="s", s=120, color="0.3")
     _grid_frame(ax, mdp.grid_shape)
@@ -242,7 +251,7 @@ def learning_curve(
 
 
 def value_surface(
-    mdp, V: np.ndarray, *, ax: Axes | None = None, cmap: str = "viridis"
+    mdp: FiniteMDP, V: np.ndarray, *, ax: Axes3D | None = None, cmap: str = "viridis"
 ) -> Poly3DCollection:
     """Draw state values as a 3-D surface over the grid (Jack's car rental, Figure 4.2).
 

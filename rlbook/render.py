@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from rlbook.mdp import FiniteMDP
+
 #: Arrow characters for the action labels of the grid worlds (4 moves, king's moves, stay).
+#: Laid out as a table (so ``fmt: skip``): a row per naming of the moves, clockwise.
 ARROWS = {
     "up": "↑", "right": "→", "down": "↓", "left": "←",
     "N": "↑", "NE": "↗", "E": "→", "SE": "↘", "S": "↓", "SW": "↙", "W": "←", "NW": "↖",
@@ -20,7 +23,7 @@ ARROWS = {
 MAX_LINES = 60
 
 
-def action_symbols(mdp, policy: np.ndarray, state: int, *, atol: float = 1e-9) -> str:
+def action_symbols(mdp: FiniteMDP, policy: np.ndarray, state: int, *, atol: float = 1e-9) -> str:
     """The arrows (or labels) of the actions that ``policy`` takes in ``state``.
 
     Parameters
@@ -50,25 +53,32 @@ def action_symbols(mdp, policy: np.ndarray, state: int, *, atol: float = 1e-9) -
     return ",".join(str(label) for label in labels)
 
 
-def _grid_text(mdp, cells: list[str]) -> str:
-    rows, cols = mdp.grid_shape
+def _text(mdp: FiniteMDP, cells: list[str]) -> str:
+    """One text cell per state: on the grid of a grid world, else one line per state."""
+    if mdp.grid_shape is None or mdp.grid_cells is None:
+        return _lines(mdp, cells)
+    return _grid_text(mdp.grid_shape, mdp.grid_cells, cells)
+
+
+def _grid_text(shape: tuple[int, int], grid_cells: np.ndarray, cells: list[str]) -> str:
+    rows, cols = shape
     table = [[""] * cols for _ in range(rows)]
-    for s, (r, c) in enumerate(mdp.grid_cells):
+    for s, (r, c) in enumerate(grid_cells):
         if r >= 0:
             table[r][c] = cells[s]
     width = max(len(text) for text in cells)
     return "\n".join(" ".join(text.rjust(width) for text in row) for row in table)
 
 
-def _lines(mdp, cells: list[str]) -> str:
+def _lines(mdp: FiniteMDP, cells: list[str]) -> str:
     lines = [f"{mdp.state_labels[s]!s:>16}  {text}" for s, text in enumerate(cells)]
     if len(lines) > MAX_LINES:
         half = MAX_LINES // 2
-        lines = lines[:half] + [f"{'...':>16}  ({len(lines) - 2 * half} more)"] + lines[-half:]
+        lines = [*lines[:half], f"{'...':>16}  ({len(lines) - 2 * half} more)", *lines[-half:]]
     return "\n".join(lines)
 
 
-def format_values(mdp, V: np.ndarray, *, digits: int = 1) -> str:
+def format_values(mdp: FiniteMDP, V: np.ndarray, *, digits: int = 1) -> str:
     """State values as text: a grid for grid worlds, one ``label  value`` line otherwise.
 
     Parameters
@@ -99,10 +109,10 @@ def format_values(mdp, V: np.ndarray, *, digits: int = 1) -> str:
     """
     V = np.asarray(V, dtype=float)
     cells = [f"{v:.{digits}f}" for v in V + 0.0]  # + 0.0 turns -0.0 into 0.0
-    return _grid_text(mdp, cells) if mdp.grid_shape else _lines(mdp, cells)
+    return _text(mdp, cells)
 
 
-def format_policy(mdp, policy: np.ndarray) -> str:
+def format_policy(mdp: FiniteMDP, policy: np.ndarray) -> str:
     """A policy as text: arrows on the grid (■ at terminal states), else one line per state.
 
     Parameters
@@ -119,4 +129,4 @@ def format_policy(mdp, policy: np.ndarray) -> str:
         middle elided past ``MAX_LINES`` states.
     """
     cells = [action_symbols(mdp, policy, s) for s in range(mdp.n_states)]
-    return _grid_text(mdp, cells) if mdp.grid_shape else _lines(mdp, cells)
+    return _text(mdp, cells)

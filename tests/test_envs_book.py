@@ -403,7 +403,7 @@ def _decision_states(mdp):
 
 
 def test_blackjack_optimal_policy_is_figure_5_2(jack):
-    V, Q = value_iteration(jack)
+    _, Q = value_iteration(jack)
     total, shown, usable = _decision_states(jack)
     hit = Q[:200, 1] > Q[:200, 0]
     assert np.array_equal(hit, _figure_5_2(total, shown, usable))
@@ -449,7 +449,7 @@ def test_blackjack_values_against_simulated_games(jack):
         actions = np.zeros(jack.n_states, int)
         actions[:200] = hits(total, shown, usable)
         exact = jack.initial @ evaluate(jack, actions)
-        result, natural, _ = _simulate_games(n, rng, hits)
+        result, _, _ = _simulate_games(n, rng, hits)
         se = result.std() / np.sqrt(n)
         assert abs(result.mean() - exact) < 5 * se, (result.mean(), exact)
     # the natural pays +1 unless the dealer has one too (ace up, ten hidden or the reverse)

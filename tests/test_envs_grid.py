@@ -21,9 +21,7 @@ def evaluate(mdp, pi):
     r = (pi * mdp.R).sum(axis=1)
     live = ~mdp.terminal
     v = np.zeros(mdp.n_states)
-    v[live] = np.linalg.solve(
-        np.eye(live.sum()) - mdp.gamma * P[np.ix_(live, live)], r[live]
-    )
+    v[live] = np.linalg.solve(np.eye(live.sum()) - mdp.gamma * P[np.ix_(live, live)], r[live])
     return v
 
 
@@ -60,8 +58,7 @@ def outcomes(mdp, cell, action):
     i = mdp.state_index(cell) * mdp.n_actions + mdp.action_labels.index(action)
     ks = range(mdp.indptr[i], mdp.indptr[i + 1])
     return {
-        mdp.state_labels[mdp.next_state[k]]: (float(mdp.prob[k]), float(mdp.reward[k]))
-        for k in ks
+        mdp.state_labels[mdp.next_state[k]]: (float(mdp.prob[k]), float(mdp.reward[k])) for k in ks
     }
 
 
@@ -154,12 +151,23 @@ def test_windy_gridworld_shortest_paths(options, steps):
 
 def test_windy_gridworld_action_labels():
     assert windy_gridworld(king_moves=True).action_labels == (
-        "N", "NE", "E", "SE", "S", "SW", "W", "NW",
-    )  # fmt: skip
+        "N",
+        "NE",
+        "E",
+        "SE",
+        "S",
+        "SW",
+        "W",
+        "NW",
+    )
     assert windy_gridworld(king_moves=True, stay_action=True).action_labels[-1] == "stay"
     assert windy_gridworld(stay_action=True).action_labels == (
-        "up", "right", "down", "left", "stay",
-    )  # fmt: skip
+        "up",
+        "right",
+        "down",
+        "left",
+        "stay",
+    )
     mdp = windy_gridworld(king_moves=True, stay_action=True)
     assert outcomes(mdp, (3, 7 - 1), "stay") == {(1, 6): (1.0, -1.0)}  # the wind still blows
     assert outcomes(mdp, (0, 0), "NW") == {(0, 0): (1.0, -1.0)}

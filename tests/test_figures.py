@@ -78,10 +78,18 @@ def test_gambler_figure_shows_figure_4_3():
 
 
 def test_save_is_atomic_and_keeps_other_gallery_entries(tmp_path):
-    figures.update_gallery(tmp_path, {
-        "name": "dp-gambler", "title": "t", "section": "s", "seed": 0, "seconds": 1.0,
-        "size": "full", "command": "rlbook figures dp-gambler",
-    })  # fmt: skip
+    figures.update_gallery(
+        tmp_path,
+        {
+            "name": "dp-gambler",
+            "title": "t",
+            "section": "s",
+            "seed": 0,
+            "seconds": 1.0,
+            "size": "full",
+            "command": "rlbook figures dp-gambler",
+        },
+    )
     record = figures.save("dp-gridworld-5x5", tmp_path, quick=True)
     assert record["seconds"] >= 0 and record["size"] == "quick"
     gallery = json.loads((tmp_path / "gallery.json").read_text())
@@ -89,5 +97,7 @@ def test_save_is_atomic_and_keeps_other_gallery_entries(tmp_path):
     text = (tmp_path / "README.md").read_text()
     assert "dp-gambler.png" in text and "dp-gridworld-5x5.png" in text
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "README.md", "dp-gridworld-5x5.png", "gallery.json"
+        "README.md",
+        "dp-gridworld-5x5.png",
+        "gallery.json",
     ]

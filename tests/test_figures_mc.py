@@ -122,8 +122,9 @@ def test_infinite_variance_figure_shows_figure_5_4():
 def test_stitched_runs_are_ordinary_importance_sampling_across_chunks():
     # With a dense grid, n V_n is the sum of rho G over the first n episodes; each step
     # adds 0 (a right, rho = 0) or 2^T (T lefts ending with +1), across chunk boundaries too.
-    data = chapter5.infinite_variance(rng=3, runs=3, episodes=70, chunk=7, weighted_episodes=5,
-                                      points=5000).data  # fmt: skip
+    data = chapter5.infinite_variance(
+        rng=3, runs=3, episodes=70, chunk=7, weighted_episodes=5, points=5000
+    ).data
     assert data["episodes"].tolist() == list(range(1, 71))
     sums = data["episodes"] * data["ordinary"]
     steps = np.diff(np.concatenate([np.zeros((3, 1)), sums], axis=1), axis=1)

@@ -43,8 +43,19 @@ def test_the_prediction_figures_are_registered_after_dynamic_programming():
     ours = [name for name in names if name in CHAPTER_6_7 + CHAPTER_12]
     assert ours == CHAPTER_6_7 + CHAPTER_12
     assert names.index("dp-gambler") < names.index("td-random-walk")
-    for name, figure in zip(ours, ["Example 6.2", "Figure 6.2", "Figure 7.2", "Figure 12.3",
-                                   "Figure 12.6", "Figure 12.8", "12.5"], strict=True):  # fmt: skip
+    for name, figure in zip(
+        ours,
+        [
+            "Example 6.2",
+            "Figure 6.2",
+            "Figure 7.2",
+            "Figure 12.3",
+            "Figure 12.6",
+            "Figure 12.8",
+            "12.5",
+        ],
+        strict=True,
+    ):
         declared = figures.spec(name)
         assert figure in declared.section and declared.full and declared.quick
     # the sweeps share one seed, so their equal settings play the same episodes
@@ -127,8 +138,10 @@ def test_accumulating_traces_diverge_where_true_online_does_not(made):
 def test_true_online_td_1_ends_its_episodes_where_monte_carlo_does(made):
     # With lambda = 1 the online lambda-return at the end of an episode (h = T) is the
     # sequence of MC updates from the episode's start: the offline lambda-return.
-    true_online, offline = made("true-online-random-walk").data, made(
-        "lambda-return-random-walk").data  # fmt: skip
+    true_online, offline = (
+        made("true-online-random-walk").data,
+        made("lambda-return-random-walk").data,
+    )
     np.testing.assert_allclose(true_online["rms"][-1], offline["rms"][-1], rtol=1e-6)
 
 

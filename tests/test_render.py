@@ -10,7 +10,7 @@ def test_grid_values_and_arrows():
     mdp = rl.envs.make("gridworld")
     V = rl.dp.exact_policy_evaluation(mdp, rl.policy.uniform(mdp)).V
     rows = format_values(mdp, V, digits=0).splitlines()
-    assert [row.split() for row in rows][0] == ["0", "-14", "-20", "-22"]
+    assert rows[0].split() == ["0", "-14", "-20", "-22"]
     best = rl.dp.value_iteration(mdp).policy
     picture = format_policy(mdp, best).splitlines()
     assert picture[0].split()[0] == "■" and picture[3].split()[-1] == "■"

@@ -142,8 +142,14 @@ def test_no_global_numpy_random_state():
     offenders = []
     for path in (ROOT / "rlbook").rglob("*.py"):
         text = path.read_text()
-        for bad in ("np.random.seed(", "np.random.rand(", "np.random.randint(",
-                    "np.random.choice(", "np.random.normal(", "np.random.random("):  # fmt: skip
+        for bad in (
+            "np.random.seed(",
+            "np.random.rand(",
+            "np.random.randint(",
+            "np.random.choice(",
+            "np.random.normal(",
+            "np.random.random(",
+        ):
             if bad in text:
                 offenders.append(f"{path.name}: {bad}")
     assert not offenders
@@ -156,6 +162,9 @@ def test_no_global_numpy_random_state():
 def test_ruff_is_clean():
     done = subprocess.run(
         [sys.executable, "-m", "ruff", "check", "rlbook", "tests", "benchmarks"],
-        cwd=ROOT, capture_output=True, text=True, check=False,
-    )  # fmt: skip
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout + done.stderr

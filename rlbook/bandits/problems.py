@@ -65,7 +65,7 @@ def _table(n: int, k: int, value: float) -> np.ndarray:
     return np.full((k, n), float(value)).T
 
 
-def _check_p(p: object) -> tuple[float, ...]:
+def _check_p(p: Any) -> tuple[float, ...]:
     if p is None or isinstance(p, str) or np.ndim(p) != 1 or len(p) < 2:
         raise ValueError(f"p must be a sequence of at least 2 probabilities, got {p!r}")
     return tuple(check_probability(f"p[{i}]", x) for i, x in enumerate(p))
@@ -104,6 +104,7 @@ class Bandit:
     name: str = ""
 
     def __post_init__(self) -> None:
+        """Check and normalise the fields (a ValueError or TypeError naming the one at fault)."""
         if self.kind not in KINDS:
             raise unknown_name("bandit kind", self.kind, KINDS)
         set_ = object.__setattr__.__get__(self)  # normalise the fields of a frozen dataclass
@@ -117,15 +118,17 @@ class Bandit:
             if self.p is not None:
                 raise ValueError("p is for binary bandits; a gaussian bandit has p=None")
             return
-        set_("p", _check_p(self.p))
-        if self.k != len(self.p):
-            raise ValueError(f"k={self.k} but p has {len(self.p)} probabilities")
+        p = _check_p(self.p)
+        set_("p", p)
+        if self.k != len(p):
+            raise ValueError(f"k={self.k} but p has {len(p)} probabilities")
         if not self.stationary:
             raise ValueError("a binary bandit is stationary: its p do not drift")
 
     def __repr__(self) -> str:
+        """``Bandit('name': k kind arms, what the values are)``."""
         if self.kind == "binary":
-            what = f"success probabilities {', '.join(f'{x:g}' for x in self.p)}"
+            what = f"success probabilities {', '.join(f'{x:g}' for x in self.p or ())}"
         elif self.stationary:
             what = f"q*(a) ~ N({self.mean:g}, 1), stationary"
         else:
@@ -147,7 +150,8 @@ class Bandit:
         ndarray, shape (runs, k) or (k,)
             q*(a) ~ N(mean, 1) if stationary, all ``mean`` if not; ``p`` for a binary bandit.
         """
-        n = 1 if check_runs(runs) is None else runs
+        runs = check_runs(runs)
+        n = 1 if runs is None else runs
         if self.kind == "binary":
             q = np.repeat(np.asarray(self.p)[:, None], n, axis=1).T
         elif self.stationary:

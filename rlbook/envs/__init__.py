@@ -190,7 +190,8 @@ def __getattr__(name: str) -> Any:
 def _register() -> None:
     for name, environment in ENVIRONMENTS.items():
         if environment.gym_id not in gym.registry:
-            gym.register(id=environment.gym_id, entry_point=make_gymnasium, kwargs={"name": name})
+            entry_point = f"{__name__}:make_gymnasium"  # gymnasium's "module:function" form
+            gym.register(id=environment.gym_id, entry_point=entry_point, kwargs={"name": name})
 
 
 _register()

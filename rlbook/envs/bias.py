@@ -11,9 +11,7 @@ from rlbook.mdp import FiniteMDP
 STATES = ("A", "B", "end")
 
 
-def maximization_bias(
-    *, n_actions_b: int = 10, mean: float = -0.1, std: float = 1.0
-) -> FiniteMDP:
+def maximization_bias(*, n_actions_b: int = 10, mean: float = -0.1, std: float = 1.0) -> FiniteMDP:
     """The maximization-bias MDP of Example 6.7: from B every action pays N(-0.1, 1).
 
     Two non-terminal states, A and B. In A, ``right`` ends the episode with reward 0 and
@@ -57,9 +55,19 @@ def maximization_bias(
     reward = np.concatenate([[0.0, 0.0], np.full(A, mean)])
     reward_std = np.concatenate([[0.0, 0.0], np.full(A, std)])
     indptr = np.searchsorted(pair, np.arange(3 * A + 1))
-    labels = ("left", "right") + tuple(str(a) for a in range(2, A))
+    labels = ("left", "right", *(str(a) for a in range(2, A)))
     return FiniteMDP.from_outcomes(
-        3, A, indptr, next_state, np.ones(pair.size), reward, gamma=1.0,
-        initial=[1.0, 0.0, 0.0], terminal=[False, False, True], reward_std=reward_std,
-        state_labels=STATES, action_labels=labels, name="maximization-bias",
-    )  # fmt: skip
+        3,
+        A,
+        indptr,
+        next_state,
+        np.ones(pair.size),
+        reward,
+        gamma=1.0,
+        initial=[1.0, 0.0, 0.0],
+        terminal=[False, False, True],
+        reward_std=reward_std,
+        state_labels=STATES,
+        action_labels=labels,
+        name="maximization-bias",
+    )

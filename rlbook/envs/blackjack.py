@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Hashable
+
 import numpy as np
 
 from rlbook.mdp import FiniteMDP
@@ -99,13 +101,20 @@ def blackjack() -> FiniteMDP:
     initial[:n_play], initial[n_play:end] = _deal()
     terminal = np.zeros(S, bool)
     terminal[end] = True
-    labels = [(int(t), int(s), bool(u)) for u, t, s in zip(usable, player, shown, strict=True)]
+    labels: list[Hashable] = [
+        (int(t), int(s), bool(u)) for u, t, s in zip(usable, player, shown, strict=True)
+    ]
     labels += [("natural", int(s)) for s in shows] + ["end"]
     cells = np.full((S, 2), -1)
     cells[:n_play, 0] = 10 * (1 - usable) + 21 - player
     cells[:n_play, 1] = shown - 1
     return FiniteMDP.from_outcomes(
-        S, 2, indptr, next_state.ravel(), prob.ravel(), reward.ravel(),
+        S,
+        2,
+        indptr,
+        next_state.ravel(),
+        prob.ravel(),
+        reward.ravel(),
         gamma=1.0,
         initial=initial,
         terminal=terminal,
@@ -114,7 +123,7 @@ def blackjack() -> FiniteMDP:
         grid_shape=(20, 10),
         grid_cells=cells,
         name="blackjack",
-    )  # fmt: skip
+    )
 
 
 def _index(total: np.ndarray, shown: np.ndarray, usable: np.ndarray) -> np.ndarray:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import scipy.special
@@ -134,7 +135,12 @@ def car_rental(
     next_state = np.tile(np.arange(S), s.size)
 
     return FiniteMDP.from_outcomes(
-        S, A, indptr, next_state, prob.ravel(), reward.ravel(),
+        S,
+        A,
+        indptr,
+        next_state,
+        prob.ravel(),
+        reward.ravel(),
         gamma=gamma,
         allowed=allowed,
         state_labels=list(zip(n1.tolist(), n2.tolist(), strict=True)),
@@ -142,21 +148,21 @@ def car_rental(
         grid_shape=(n, n),
         grid_cells=np.stack([n1, n2], axis=1),
         name="car-rental",
-    )  # fmt: skip
+    )
 
 
-def _means(name: str, values: object) -> tuple[float, float]:
+def _means(name: str, values: Any) -> tuple[float, float]:
     try:
-        values = tuple(values)  # type: ignore[arg-type]
+        pair = tuple(values)
     except TypeError:
         raise TypeError(f"{name} must be a pair of numbers, got {values!r}") from None
-    if len(values) != 2:
-        raise ValueError(f"{name} must give one mean per location (2 numbers), got {values!r}")
-    means = tuple(check_real(f"{name}[{i}]", v) for i, v in enumerate(values))
-    for i, mean in enumerate(means):
+    if len(pair) != 2:
+        raise ValueError(f"{name} must give one mean per location (2 numbers), got {pair!r}")
+    first, second = (check_real(f"{name}[{i}]", v) for i, v in enumerate(pair))
+    for i, mean in enumerate((first, second)):
         if mean < 0:
             raise ValueError(f"{name}[{i}] must be a Poisson mean >= 0, got {mean:g}")
-    return means  # type: ignore[return-value]
+    return first, second
 
 
 def _location_day(

@@ -62,7 +62,12 @@ def gambler(*, ph: float = 0.4, goal: int = 100) -> FiniteMDP:
     terminal = np.zeros(S, bool)
     terminal[[0, goal]] = True
     return FiniteMDP.from_outcomes(
-        S, A, indptr, next_state, prob, reward,
+        S,
+        A,
+        indptr,
+        next_state,
+        prob,
+        reward,
         gamma=1.0,
         initial=(~terminal) / (S - 2),
         terminal=terminal,
@@ -70,4 +75,4 @@ def gambler(*, ph: float = 0.4, goal: int = 100) -> FiniteMDP:
         state_labels=range(S),
         action_labels=[str(b) for b in range(1, goal)],
         name="gambler",
-    )  # fmt: skip
+    )

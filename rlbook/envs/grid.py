@@ -50,6 +50,7 @@ CLIFF_REWARD = -100.0
 #: The four moves (labels and (d_row, d_col)), in gymnasium's CliffWalking order.
 MOVES = (("up", (-1, 0)), ("right", (0, 1)), ("down", (1, 0)), ("left", (0, -1)))
 #: The eight king's moves of Exercise 6.9, named by compass direction, clockwise from north.
+#: Laid out as a table (so ``fmt: skip``): the first row runs N to SE, the second S to NW.
 KING_MOVES = (
     ("N", (-1, 0)), ("NE", (-1, 1)), ("E", (0, 1)), ("SE", (1, 1)),
     ("S", (1, 0)), ("SW", (1, -1)), ("W", (0, -1)), ("NW", (-1, -1)),
@@ -174,8 +175,9 @@ def from_ascii(
     delta = np.array([d for _, d in moves])
     A = len(moves)
 
-    target, reward, prob = _moves(grid, index, cells, delta, push, push_prob, cell_reward,
-                                  bump_reward)  # fmt: skip
+    target, reward, prob = _moves(
+        grid, index, cells, delta, push, push_prob, cell_reward, bump_reward
+    )
 
     # Slip: chosen action a becomes move b with probability mix[a, b]. Shape (S, A, A, W).
     mix = (1.0 - slip) * np.eye(A) + slip / A
@@ -206,11 +208,21 @@ def from_ascii(
         initial = np.zeros(S)
         initial[starts] = 1.0 / starts.size
     return FiniteMDP.from_outcomes(
-        S, A, indptr, target[order], prob[order], reward[order],
-        gamma=gamma, initial=initial, terminal=terminal,
-        state_labels=[(int(i), int(j)) for i, j in cells], action_labels=labels,
-        grid_shape=(rows, cols), grid_cells=cells, name=name,
-    )  # fmt: skip
+        S,
+        A,
+        indptr,
+        target[order],
+        prob[order],
+        reward[order],
+        gamma=gamma,
+        initial=initial,
+        terminal=terminal,
+        state_labels=[(int(i), int(j)) for i, j in cells],
+        action_labels=labels,
+        grid_shape=(rows, cols),
+        grid_cells=cells,
+        name=name,
+    )
 
 
 # ---------------------------------------------------------------------- the book's worlds
@@ -385,7 +397,7 @@ def _cell(value: object, grid: np.ndarray, what: str) -> Cell:
     pair = value if isinstance(value, (tuple, list)) and len(value) == 2 else ("?", "?")
     if not all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) for x in pair):
         raise ValueError(f"{what}: expected a cell (row, col) of integers, got {value!r}")
-    row, col = int(value[0]), int(value[1])
+    row, col = int(pair[0]), int(pair[1])
     rows, cols = grid.shape
     if not (0 <= row < rows and 0 <= col < cols):
         raise ValueError(f"{what}: cell {(row, col)} is outside the {rows} x {cols} map")
@@ -435,9 +447,12 @@ def _wind(wind: Sequence[int] | None, cols: int, stochastic: bool) -> tuple[np.n
             f"wind must give one value per column: the map has {cols} columns, got "
             f"{values.size if values.ndim == 1 else f'shape {values.shape}'}"
         )
-    if values.size and not np.issubdtype(values.dtype, np.integer):
-        if not np.issubdtype(values.dtype, np.number) or np.any(values != np.round(values)):
-            raise ValueError(f"wind must hold integers (cells per step), got {list(wind)}")
+    if (
+        values.size
+        and not np.issubdtype(values.dtype, np.integer)
+        and (not np.issubdtype(values.dtype, np.number) or np.any(values != np.round(values)))
+    ):
+        raise ValueError(f"wind must hold integers (cells per step), got {list(wind)}")
     values = values.astype(np.int64)
     if not stochastic:
         return values[:, None], np.ones((cols, 1))

@@ -120,7 +120,17 @@ def _deterministic(
     S, A = next_state.shape
     cells = np.stack([np.zeros(S, np.int64), np.arange(S)], axis=1)
     return FiniteMDP.from_outcomes(
-        S, A, np.arange(S * A + 1), next_state.ravel(), np.ones(S * A), reward.ravel(),
-        gamma=gamma, initial=initial, terminal=terminal, action_labels=ACTIONS,
-        grid_shape=(1, S), grid_cells=cells, name=name,
-    )  # fmt: skip
+        S,
+        A,
+        np.arange(S * A + 1),
+        next_state.ravel(),
+        np.ones(S * A),
+        reward.ravel(),
+        gamma=gamma,
+        initial=initial,
+        terminal=terminal,
+        action_labels=ACTIONS,
+        grid_shape=(1, S),
+        grid_cells=cells,
+        name=name,
+    )

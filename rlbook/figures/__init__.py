@@ -25,7 +25,7 @@ import os
 import sys
 import tempfile
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +72,7 @@ class FigureResult:
     data: Mapping[str, Any]
 
     def __repr__(self) -> str:
+        """``FigureResult(data: name(shape), ...)``."""
         shapes = ", ".join(f"{k}{getattr(v, 'shape', '')}" for k, v in self.data.items())
         return f"FigureResult(data: {shapes})"
 
@@ -148,13 +149,11 @@ def make(name: str, *, quick: bool = False, seed: int | None = None) -> FigureRe
     figures = registry()
     declared = figures.get(name)
     size = declared.quick if quick else declared.full
-    result: FigureResult = figures.make(
-        name, rng=declared.seed if seed is None else seed, **size
-    )
+    result: FigureResult = figures.make(name, rng=declared.seed if seed is None else seed, **size)
     return result
 
 
-def _write_atomically(path: Path, write: Callable[[str], None]) -> None:
+def _write_atomically(path: Path, write: Callable[[str], object]) -> None:
     """Write through a temporary file in the same folder, then rename over ``path``."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
     os.close(fd)
@@ -233,7 +232,7 @@ def update_gallery(out: str | os.PathLike, record: Mapping[str, Any]) -> None:
     _write_atomically(out / "README.md", lambda tmp: Path(tmp).write_text(readme))
 
 
-def gallery_markdown(records) -> str:
+def gallery_markdown(records: Iterable[Mapping[str, Any]]) -> str:
     """The gallery page: each figure with its section, command, seed and run time.
 
     Parameters

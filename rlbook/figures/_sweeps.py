@@ -27,6 +27,7 @@ from rlbook.mdp import FiniteMDP
 
 #: The step sizes of the sweeps: 0 (the initial values' error, no call needed), small steps
 #: where the curves of large n or lambda have their minimum, then 0.1 apart up to 1.
+#: Laid out as a row of numbers (so ``fmt: skip``), not one a line.
 SWEEP_ALPHAS = (0.0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6,
                 0.7, 0.8, 0.9, 1.0)  # fmt: skip
 
@@ -45,22 +46,6 @@ def walk_19() -> tuple[FiniteMDP, np.ndarray, np.ndarray]:
     mdp = envs.make("random-walk", n=19, rewards=(-1.0, 1.0))
     pi = pol.uniform(mdp)
     return mdp, pi, dp.exact_policy_evaluation(mdp, pi).V
-
-
-def shared_seed(rng: RNGLike) -> np.random.SeedSequence:
-    """One child seed of ``rng`` that every point of a sweep restarts from.
-
-    Parameters
-    ----------
-    rng : None, int or numpy.random.Generator
-        The figure's seed or generator.
-
-    Returns
-    -------
-    numpy.random.SeedSequence
-        Passed as ``rng`` to every call, so that every call plays the same episodes.
-    """
-    return np.random.default_rng(rng).spawn(1)[0].bit_generator.seed_seq
 
 
 def step_size_sweep(
@@ -116,8 +101,7 @@ def step_size_sweep(
             V = np.broadcast_to(np.asarray(params.get("initial", 0.0), dtype=float), v_true.shape)
             errors[:, j] = np.sqrt(np.mean((V - v_true)[states] ** 2))
             continue
-        result = method(mdp, policy, episodes=episodes, alpha=alpha, runs=runs, rng=rng,
-                        **params)  # fmt: skip
+        result = method(mdp, policy, episodes=episodes, alpha=alpha, runs=runs, rng=rng, **params)
         with np.errstate(over="ignore", invalid="ignore"):  # diverged: inf and nan as data
             errors[:, j] = result.rms_error(v_true, states)[:, 1:].mean(axis=1)
     return errors

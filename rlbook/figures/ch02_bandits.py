@@ -22,14 +22,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from fractions import Fraction
+from typing import cast
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
 from rlbook import bandits, plot
 from rlbook._validation import RNGLike
 from rlbook.figures import FigureResult, FigureSpec
+from rlbook.figures._seeds import children, restart_seed
 
 #: The exploration rates of Figure 2.2 (0 is the greedy method).
 FIGURE_2_2_EPSILONS = (0.0, 0.01, 0.1)
@@ -50,11 +53,6 @@ FIGURE_2_6_GRIDS = (
 
 #: The two binary bandit tasks of the 1st edition's section 2.4: (name, success probabilities).
 BINARY_TASKS = (("binary-a", (0.1, 0.2)), ("binary-b", (0.8, 0.9)))
-
-
-def _children(rng: RNGLike, n: int) -> list[np.random.Generator]:
-    """``n`` independent child generators of ``rng``, one per curve of a figure."""
-    return np.random.default_rng(rng).spawn(n)
 
 
 def _two_panels(width: float = 7.5, height: float = 7.0) -> tuple[Figure, Axes, Axes]:
@@ -110,7 +108,7 @@ def reward_distributions(*, rng: RNGLike = None, samples: int = 2000) -> FigureR
         ``data``: ``q_star`` (10,), the true values, and ``samples`` (samples, 10), the
         rewards drawn from each action.
     """
-    problem_rng, reward_rng = _children(rng, 2)
+    problem_rng, reward_rng = children(rng, 2)
     problem = bandits.make("testbed")
     q_star = problem.true_values(1, problem_rng)[0]
     k = q_star.size
@@ -122,7 +120,8 @@ def reward_distributions(*, rng: RNGLike = None, samples: int = 2000) -> FigureR
     ax = fig.subplots()
     actions = np.arange(1, k + 1)
     parts = ax.violinplot(drawn, positions=actions, widths=0.8, showextrema=False)
-    for body in parts["bodies"]:
+    # matplotlib's stubs type "bodies" as one Collection; it is the list of the violins
+    for body in cast("list[PolyCollection]", parts["bodies"]):
         body.set_facecolor("0.6")
         body.set_edgecolor("0.3")
         body.set_alpha(0.7)
@@ -164,7 +163,7 @@ def epsilon_greedy(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) 
     problem = bandits.make("testbed")
     results = [
         bandits.epsilon_greedy(problem, steps=steps, epsilon=eps, runs=runs, rng=child)
-        for eps, child in zip(FIGURE_2_2_EPSILONS, _children(rng, 3), strict=True)
+        for eps, child in zip(FIGURE_2_2_EPSILONS, children(rng, 3), strict=True)
     ]
     labels = [
         rf"$\varepsilon = {eps:g}$" + (" (greedy)" if eps == 0 else "")
@@ -198,7 +197,7 @@ def optimistic(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) -> F
         epsilon-greedy, and their ``average_reward`` (2, steps) (not drawn).
     """
     problem = bandits.make("testbed")
-    first, second = _children(rng, 2)
+    first, second = children(rng, 2)
     results = [
         bandits.epsilon_greedy(
             problem, steps=steps, epsilon=0.0, alpha=0.1, initial=5.0, runs=runs, rng=first
@@ -240,7 +239,7 @@ def ucb(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) -> FigureRe
         ``percent_optimal`` (2, steps) (not drawn).
     """
     problem = bandits.make("testbed")
-    first, second = _children(rng, 2)
+    first, second = children(rng, 2)
     results = [
         bandits.ucb(problem, steps=steps, c=2.0, runs=runs, rng=first),
         bandits.epsilon_greedy(problem, steps=steps, epsilon=0.1, runs=runs, rng=second),
@@ -281,7 +280,7 @@ def gradient(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) -> Fig
         bandits.gradient_bandit(
             problem, steps=steps, alpha=alpha, baseline=base, runs=runs, rng=child
         )
-        for (base, alpha), child in zip(settings, _children(rng, len(settings)), strict=True)
+        for (base, alpha), child in zip(settings, children(rng, len(settings)), strict=True)
     ]
     labels = [
         rf"$\alpha = {alpha:g}$, " + ("with baseline" if base else "without baseline")
@@ -354,7 +353,7 @@ def parameter_study(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000)
     # Common random numbers: every setting starts from the same seed, so all 25 play the same
     # `runs` problems (q* is the first draw of a run) and differences between settings are not
     # masked by which problems were drawn; the curves' peaks differ by a few hundredths only.
-    shared = _children(rng, 1)[0].bit_generator.seed_seq
+    shared = restart_seed(children(rng, 1)[0])
     fig = Figure(figsize=(8, 5.5), layout="constrained")
     ax = fig.subplots()
     data: dict[str, np.ndarray] = {}
@@ -399,7 +398,7 @@ def softmax(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) -> Figu
     problem = bandits.make("testbed")
     results = [
         bandits.softmax(problem, steps=steps, tau=tau, runs=runs, rng=child)
-        for tau, child in zip(SOFTMAX_TAUS, _children(rng, len(SOFTMAX_TAUS)), strict=True)
+        for tau, child in zip(SOFTMAX_TAUS, children(rng, len(SOFTMAX_TAUS)), strict=True)
     ]
     labels = [rf"$\tau = {tau:g}$" for tau in SOFTMAX_TAUS]
     fig, top, bottom = _two_panels()
@@ -431,7 +430,7 @@ def nonstationary(*, rng: RNGLike = None, runs: int = 2000, steps: int = 10_000)
         first, then the constant step size alpha = 0.1.
     """
     problem = bandits.make("testbed-nonstationary")
-    first, second = _children(rng, 2)
+    first, second = children(rng, 2)
     results = [
         bandits.epsilon_greedy(problem, steps=steps, epsilon=0.1, runs=runs, rng=first),
         bandits.epsilon_greedy(problem, steps=steps, epsilon=0.1, alpha=0.1, runs=runs, rng=second),
@@ -477,14 +476,14 @@ def binary(*, rng: RNGLike = None, runs: int = 2000, steps: int = 500) -> Figure
             p, epsilon=0.1, **run
         ),
     }
-    children = iter(_children(rng, len(BINARY_TASKS) * len(methods)))
+    streams = iter(children(rng, len(BINARY_TASKS) * len(methods)))
     fig = Figure(figsize=(11, 4.5), layout="constrained")
     axes = fig.subplots(1, len(BINARY_TASKS), sharey=True)
     percent = []
     for ax, (name, p) in zip(axes, BINARY_TASKS, strict=True):
         problem = bandits.make(name)
         results = [
-            method(problem, steps=steps, runs=runs, rng=next(children))
+            method(problem, steps=steps, runs=runs, rng=next(streams))
             for method in methods.values()
         ]
         percent.append(

@@ -29,15 +29,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from matplotlib.axes import Axes
+from matplotlib.artist import Artist
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
+from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from rlbook import dp, envs, mc
 from rlbook import policy as pol
 from rlbook._validation import RNGLike
 from rlbook.figures import FigureResult, FigureSpec
+from rlbook.figures._seeds import children
 from rlbook.mdp import FiniteMDP
 
 #: The blackjack state of Figure 5.3: player sum 13 with a usable ace, dealer showing 2.
@@ -58,8 +60,7 @@ def _decision_states(mdp: FiniteMDP) -> list[tuple[int, int, bool]]:
 def _stick_on_20(mdp: FiniteMDP) -> np.ndarray:
     """The policy of Figures 5.1 and 5.3: stick on 20 or 21, hit otherwise (naturals stick)."""
     stick, hit = mdp.action_labels.index("stick"), mdp.action_labels.index("hit")
-    hits = np.array([isinstance(x, tuple) and len(x) == 3 and x[0] < 20
-                     for x in mdp.state_labels])  # fmt: skip
+    hits = np.array([isinstance(x, tuple) and len(x) == 3 and x[0] < 20 for x in mdp.state_labels])
     pi = np.zeros((mdp.n_states, mdp.n_actions))
     pi[hits, hit] = 1.0
     pi[~hits, stick] = 1.0
@@ -76,11 +77,12 @@ def _panels(mdp: FiniteMDP, values: np.ndarray) -> np.ndarray:
     return np.stack([grid[..., 9::-1, :], grid[..., 19:9:-1, :]], axis=-3)
 
 
-def _surface(ax: Axes, panel: np.ndarray, title: str) -> None:
+def _surface(ax: Axes3D, panel: np.ndarray, title: str) -> None:
     """A blackjack value panel (10, 10) as a surface over dealer showing x player sum."""
     dealer, player = np.meshgrid(np.arange(1, 11), np.arange(12, 22))
-    ax.plot_surface(dealer, player, panel, cmap="viridis", vmin=-1, vmax=1,
-                    edgecolor="0.25", linewidth=0.3)  # fmt: skip
+    ax.plot_surface(
+        dealer, player, panel, cmap="viridis", vmin=-1, vmax=1, edgecolor="0.25", linewidth=0.3
+    )
     ax.set_zlim(-1, 1)
     ax.set_xticks(np.arange(1, 11), _DEALER_TICKS)
     ax.set_yticks(np.arange(12, 22))
@@ -121,21 +123,22 @@ def blackjack_prediction(
     mdp = envs.make("blackjack")
     pi = _stick_on_20(mdp)
     exact = dp.exact_policy_evaluation(mdp, pi).V
-    values, counts, played = [], [], []
-    for n, child in zip(episodes, np.random.default_rng(rng).spawn(len(episodes)), strict=True):
+    pooled, returns, played = [], [], []
+    for n, child in zip(episodes, children(rng, len(episodes)), strict=True):
         runs = max(1, n // per_run)
         each = max(1, n // runs)
         result = mc.prediction(mdp, pi, episodes=each, runs=runs, history=False, rng=child)
-        values.append(result.pooled())
-        counts.append(np.atleast_2d(result.weights).sum(axis=0))
+        pooled.append(result.pooled())
+        # MCPredictionResult.weights is typed Optional (a default after the base's fields)
+        returns.append(np.atleast_2d(result.weights).sum(axis=0))  # type: ignore[arg-type]
         played.append(runs * each)
-    values, counts, exact = _panels(mdp, np.stack(values)), _panels(mdp, np.stack(counts)), \
-        _panels(mdp, exact)  # fmt: skip
+    values = _panels(mdp, np.stack(pooled))
+    counts = _panels(mdp, np.stack(returns))
+    exact = _panels(mdp, exact)
     fig = Figure(figsize=(4.2 * len(played), 7.6), layout="constrained")
     for column, n in enumerate(played):
         for row, name in enumerate(PANELS):
-            ax = fig.add_subplot(2, len(played), row * len(played) + column + 1,
-                                 projection="3d")  # fmt: skip
+            ax = fig.add_subplot(2, len(played), row * len(played) + column + 1, projection="3d")
             _surface(ax, values[column, row], f"{name}, after {n:,} episodes")
     fig.suptitle('Figure 5.1: state values of "stick only on 20 or 21" by first-visit MC')
     data = {"episodes": np.array(played), "values": values, "counts": counts, "exact": exact}
@@ -175,8 +178,9 @@ def blackjack_control(
     """
     mdp = envs.make("blackjack")
     hit = mdp.action_labels.index("hit")
-    result = mc.exploring_starts(mdp, episodes=episodes, runs=runs,
-                                 starts=_decision_states(mdp), rng=rng)  # fmt: skip
+    result = mc.exploring_starts(
+        mdp, episodes=episodes, runs=runs, starts=_decision_states(mdp), rng=rng
+    )
     Q = result.Q.reshape(-1, mdp.n_states, mdp.n_actions).mean(axis=0)  # Qbar over runs
     best = dp.value_iteration(mdp)
     policy = _panels(mdp, (Q.argmax(axis=1) == hit).astype(float))
@@ -186,25 +190,45 @@ def blackjack_control(
     colors = ListedColormap(["#f2d27a", "#5b8fc9"])  # stick, hit
     for row, name in enumerate(PANELS):
         ax = fig.add_subplot(2, 2, 2 * row + 1)
-        ax.imshow(policy[row], cmap=colors, vmin=0, vmax=1, origin="lower",
-                  extent=(0.5, 10.5, 11.5, 21.5), aspect="auto")  # fmt: skip
+        ax.imshow(
+            policy[row],
+            cmap=colors,
+            vmin=0,
+            vmax=1,
+            origin="lower",
+            extent=(0.5, 10.5, 11.5, 21.5),
+            aspect="auto",
+        )
         wrong = np.nonzero(policy[row] != optimal[row])
-        ax.scatter(wrong[1] + 1, wrong[0] + 12, marker="x", color="crimson", s=40,
-                   label="differs from DP's $\\pi_*$")  # fmt: skip
+        ax.scatter(
+            wrong[1] + 1,
+            wrong[0] + 12,
+            marker="x",
+            color="crimson",
+            s=40,
+            label="differs from DP's $\\pi_*$",
+        )
         ax.set_xticks(np.arange(1, 11), _DEALER_TICKS)
         ax.set_yticks(np.arange(12, 22))
         ax.set_xlabel("Dealer showing")
         ax.set_ylabel("Player sum")
         ax.set_title(rf"$\pi_*$, {name.lower()}")
-        handles = [Patch(color=colors(0), label="stick"), Patch(color=colors(1), label="hit")]
+        handles: list[Artist] = [
+            Patch(color=colors(0), label="stick"),
+            Patch(color=colors(1), label="hit"),
+        ]
         if wrong[0].size:
             handles.append(ax.collections[0])
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8,
-                  frameon=False)  # fmt: skip
-        _surface(fig.add_subplot(2, 2, 2 * row + 2, projection="3d"), V[row],
-                 rf"$v_*$, {name.lower()}")  # fmt: skip
-    fig.suptitle(f"Figure 5.2: Monte Carlo ES on blackjack ({runs} runs x {episodes:,} "
-                 f"episodes, action values averaged)")  # fmt: skip
+        ax.legend(
+            handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False
+        )
+        _surface(
+            fig.add_subplot(2, 2, 2 * row + 2, projection="3d"), V[row], rf"$v_*$, {name.lower()}"
+        )
+    fig.suptitle(
+        f"Figure 5.2: Monte Carlo ES on blackjack ({runs} runs x {episodes:,} "
+        f"episodes, action values averaged)"
+    )
     data = {"policy": policy, "V": V, "optimal": optimal, "V_star": V_star}
     return FigureResult(fig, data)
 
@@ -245,9 +269,16 @@ def importance_sampling(
     seed = int(np.random.default_rng(rng).integers(2**63))
     mse = {}
     for weighted in (False, True):
-        result = mc.off_policy_prediction(game, pi, b, episodes=episodes, runs=runs,
-                                          weighted=weighted, history=[FIGURE_5_3_STATE],
-                                          rng=seed)  # fmt: skip
+        result = mc.off_policy_prediction(
+            game,
+            pi,
+            b,
+            episodes=episodes,
+            runs=runs,
+            weighted=weighted,
+            history=[FIGURE_5_3_STATE],
+            rng=seed,
+        )
         estimate = result.history.reshape(runs, episodes + 1)[:, 1:]
         mse[weighted] = ((estimate - v_true) ** 2).mean(axis=0)
     fig = Figure(figsize=(7.5, 4.8), layout="constrained")
@@ -260,34 +291,57 @@ def importance_sampling(
     top = 5.0  # the book's scale; the first episodes of ordinary IS are off it
     ax.set_ylim(0, top)
     if mse[False][0] > top:
-        ax.text(0.15, 0.93, f"ordinary: {mse[False][0]:.1f} after 1 episode (off the scale)",
-                transform=ax.transAxes, color="tab:red", fontsize=8)  # fmt: skip
+        ax.text(
+            0.15,
+            0.93,
+            f"ordinary: {mse[False][0]:.1f} after 1 episode (off the scale)",
+            transform=ax.transAxes,
+            color="tab:red",
+            fontsize=8,
+        )
     ax.set_xlabel("Episodes (log scale)")
     ax.set_ylabel(f"Mean square error\n(average over {runs} runs)")
     ax.legend(frameon=False)
-    ax.set_title(f"Figure 5.3: off-policy estimates of blackjack state (13, 2, usable ace),"
-                 f"\n$v_\\pi = {v_true:.5f}$, behaviour uniform random")  # fmt: skip
+    ax.set_title(
+        f"Figure 5.3: off-policy estimates of blackjack state (13, 2, usable ace),"
+        f"\n$v_\\pi = {v_true:.5f}$, behaviour uniform random"
+    )
     data = {"ordinary": mse[False], "weighted": mse[True], "v_true": np.float64(v_true)}
     return FigureResult(fig, data)
 
 
 # ---------------------------------------------------------------------- Figure 5.4
 def _one_state_mdp() -> FiniteMDP:
-    """Example 5.5: from s, left returns to s w.p. 0.9 (reward 0) or ends w.p. 0.1 (+1);
-    right ends at once (0)."""
+    """Example 5.5: one state s and two actions.
+
+    From s, left returns to s w.p. 0.9 (reward 0) or ends w.p. 0.1 (+1); right ends at once (0).
+    """
     P = np.zeros((2, 2, 2))
     P[0, 0], P[0, 1] = [0.9, 0.1], [0.0, 1.0]
     R = np.zeros((2, 2, 2))
     R[0, 0, 1] = 1.0
-    return FiniteMDP.from_arrays(P, R, gamma=1.0, initial=[1.0, 0.0], terminal=[False, True],
-                                 state_labels=("s", "end"), action_labels=("left", "right"),
-                                 name="one-state")  # fmt: skip
+    return FiniteMDP.from_arrays(
+        P,
+        R,
+        gamma=1.0,
+        initial=[1.0, 0.0],
+        terminal=[False, True],
+        state_labels=("s", "end"),
+        action_labels=("left", "right"),
+        name="one-state",
+    )
 
 
 def _stitched_ordinary(
-    mdp: FiniteMDP, target: np.ndarray, behavior: np.ndarray, *, episodes: int, chunk: int,
-    at: np.ndarray, rng: np.random.Generator,
-) -> np.ndarray:  # fmt: skip
+    mdp: FiniteMDP,
+    target: np.ndarray,
+    behavior: np.ndarray,
+    *,
+    episodes: int,
+    chunk: int,
+    at: np.ndarray,
+    rng: np.random.Generator,
+) -> np.ndarray:
     """One long run of ordinary IS of state "s", at the episode numbers ``at`` (1-based).
 
     The ``episodes // chunk`` runs of one lockstep call are chunks of the long run, in order.
@@ -295,10 +349,18 @@ def _stitched_ordinary(
     of a chunk, sum N_k V_k), so the long run's estimate after chunk j's k-th episode is
     (sums of the chunks before j + N_k V_k of chunk j) / (their counts + N_k).
     """
-    result = mc.off_policy_prediction(mdp, target, behavior, episodes=chunk,
-                                      runs=episodes // chunk, weighted=False, history=["s"],
-                                      rng=rng)  # fmt: skip
-    n = np.cumsum(~result.truncated, axis=1)  # returns averaged after k = 1..chunk episodes
+    result = mc.off_policy_prediction(
+        mdp,
+        target,
+        behavior,
+        episodes=chunk,
+        runs=episodes // chunk,
+        weighted=False,
+        history=["s"],
+        rng=rng,
+    )
+    # returns averaged after k = 1..chunk episodes (``truncated`` is typed Optional)
+    n = np.cumsum(~result.truncated, axis=1)  # type: ignore[operator]
     total = n * result.history[:, 1:, 0]
     n_before = np.concatenate([[0], np.cumsum(n[:, -1])[:-1]])
     total_before = np.concatenate([[0.0], np.cumsum(total[:, -1])[:-1]])
@@ -309,9 +371,14 @@ def _stitched_ordinary(
 
 
 def infinite_variance(
-    *, rng: RNGLike = None, runs: int = 10, episodes: int = 1_000_000, chunk: int = 100,
-    weighted_episodes: int = 1000, points: int = 400,
-) -> FigureResult:  # fmt: skip
+    *,
+    rng: RNGLike = None,
+    runs: int = 10,
+    episodes: int = 1_000_000,
+    chunk: int = 100,
+    weighted_episodes: int = 1000,
+    points: int = 400,
+) -> FigureResult:
     """Figure 5.4: ordinary importance sampling's unstable estimates in Example 5.5.
 
     The target policy always goes left, the behaviour picks left or right uniformly, and
@@ -351,12 +418,24 @@ def infinite_variance(
     mdp = _one_state_mdp()
     target, behavior = np.array([[1.0, 0.0], [1.0, 0.0]]), pol.uniform(mdp)
     at = np.unique(np.geomspace(1, episodes, points).round().astype(int))
-    *children, weighted_rng = np.random.default_rng(rng).spawn(runs + 1)
-    ordinary = np.stack([_stitched_ordinary(mdp, target, behavior, episodes=episodes,
-                                            chunk=chunk, at=at, rng=child)
-                         for child in children])  # fmt: skip
-    result = mc.off_policy_prediction(mdp, target, behavior, episodes=weighted_episodes,
-                                      runs=runs, history=["s"], rng=weighted_rng)  # fmt: skip
+    *ordinary_rngs, weighted_rng = children(rng, runs + 1)
+    ordinary = np.stack(
+        [
+            _stitched_ordinary(
+                mdp, target, behavior, episodes=episodes, chunk=chunk, at=at, rng=child
+            )
+            for child in ordinary_rngs
+        ]
+    )
+    result = mc.off_policy_prediction(
+        mdp,
+        target,
+        behavior,
+        episodes=weighted_episodes,
+        runs=runs,
+        history=["s"],
+        rng=weighted_rng,
+    )
     weighted = result.history[:, 1:, 0]
     first_one = (result.returns == 1.0).argmax(axis=1) + 1  # returns: (runs, episodes)
     first_one[~(result.returns == 1.0).any(axis=1)] = 0
@@ -367,8 +446,16 @@ def infinite_variance(
     x = np.arange(1, weighted_episodes + 1)
     label = f"weighted IS (first {weighted_episodes:,} episodes)"
     for i, curve in enumerate(weighted):
-        ax.plot(x, curve, color="k", linestyle="--", linewidth=0.8, alpha=0.6,
-                drawstyle="steps-post", label=label if i == 0 else None)  # fmt: skip
+        ax.plot(
+            x,
+            curve,
+            color="k",
+            linestyle="--",
+            linewidth=0.8,
+            alpha=0.6,
+            drawstyle="steps-post",
+            label=label if i == 0 else None,
+        )
     ax.axhline(1.0, color="0.4", linestyle=":", linewidth=1, label=r"$v_\pi(s) = 1$")
     ax.set_xscale("log")
     ax.set_xlim(1, episodes)
@@ -376,9 +463,12 @@ def infinite_variance(
     ax.set_xlabel("Episodes (log scale)")
     ax.set_ylabel(r"Monte Carlo estimate of $v_\pi(s)$")
     ax.legend(frameon=True, loc="lower right", fontsize=9)
-    ax.set_title(f"Figure 5.4: ordinary importance sampling on Example 5.5 ({runs} runs)\n"
-                 "left: back to s w.p. 0.9 (R = 0) or end w.p. 0.1 (R = +1); right: end "
-                 r"(R = 0);  $\pi$(left) = 1, $b$ uniform", fontsize=10)  # fmt: skip
+    ax.set_title(
+        f"Figure 5.4: ordinary importance sampling on Example 5.5 ({runs} runs)\n"
+        "left: back to s w.p. 0.9 (R = 0) or end w.p. 0.1 (R = +1); right: end "
+        r"(R = 0);  $\pi$(left) = 1, $b$ uniform",
+        fontsize=10,
+    )
     data = {"episodes": at, "ordinary": ordinary, "weighted": weighted, "first_one": first_one}
     return FigureResult(fig, data)
 

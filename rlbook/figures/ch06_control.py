@@ -27,7 +27,8 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -37,7 +38,12 @@ from matplotlib.figure import Figure
 from rlbook import envs, plot, td
 from rlbook._validation import RNGLike
 from rlbook.figures import FigureResult, FigureSpec
+from rlbook.figures._seeds import children
 from rlbook.mdp import FiniteMDP
+from rlbook.results import ControlResult
+
+if TYPE_CHECKING:
+    from matplotlib.typing import LineStyleType
 
 #: Exploration rate and step size of Examples 6.5 and 6.6 and of Figure 6.3.
 EPSILON = 0.1
@@ -69,9 +75,11 @@ TRACES_MAP = (
 )
 
 
-def _children(rng: RNGLike, n: int) -> list[np.random.Generator]:
-    """``n`` independent child generators of ``rng``, one per curve of a figure."""
-    return np.random.default_rng(rng).spawn(n)
+def _cells(mdp: FiniteMDP) -> np.ndarray:
+    """The (row, col) cell of every state of a grid world, shape (S, 2)."""
+    if mdp.grid_cells is None:
+        raise ValueError(f"{mdp.name} is not a grid world: it has no cells to draw")
+    return mdp.grid_cells
 
 
 # ---------------------------------------------------------------------- greedy paths
@@ -114,7 +122,7 @@ def _common_path(mdp: FiniteMDP, states: np.ndarray) -> tuple[np.ndarray, int]:
         return np.zeros((0, 2), dtype=int), 0
     best = counts[reached].argmax()
     path = paths[reached][best]
-    return mdp.grid_cells[path[path >= 0]], int(counts[reached][best])
+    return _cells(mdp)[path[path >= 0]], int(counts[reached][best])
 
 
 def _path_label(label: str, cells: np.ndarray, count: int, runs: int) -> str:
@@ -125,22 +133,31 @@ def _path_label(label: str, cells: np.ndarray, count: int, runs: int) -> str:
 def _draw_path(ax: Axes, cells: np.ndarray, *, color: str, label: str) -> None:
     """A path of (row, col) cells as a line through the cell centres, a dot on each cell."""
     if len(cells):
-        ax.plot(cells[:, 1], cells[:, 0], color=color, linewidth=2.2, label=label, marker="o",
-                markersize=4.5, solid_capstyle="round", solid_joinstyle="round")  # fmt: skip
+        ax.plot(
+            cells[:, 1],
+            cells[:, 0],
+            color=color,
+            linewidth=2.2,
+            label=label,
+            marker="o",
+            markersize=4.5,
+            solid_capstyle="round",
+            solid_joinstyle="round",
+        )
 
 
 def _mark(ax: Axes, cells: dict[str, tuple[int, int]]) -> None:
     """Letters (S, G, ...) in grid cells, on top of any path."""
     box = {"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "0.4"}
     for text, (r, c) in cells.items():
-        ax.text(c, r, text, ha="center", va="center", fontsize=11, fontweight="bold",
-                bbox=box, zorder=5)  # fmt: skip
+        ax.text(
+            c, r, text, ha="center", va="center", fontsize=11, fontweight="bold", bbox=box, zorder=5
+        )
 
 
 def _blank_grid(ax: Axes, mdp: FiniteMDP, title: str | None = None) -> None:
     """The grid lines of a grid world, every cell white (cliff cells grey)."""
-    plot.value_grid(mdp, np.zeros(mdp.n_states), ax=ax, annotate=False, cmap="Greys",
-                    title=title)  # fmt: skip
+    plot.value_grid(mdp, np.zeros(mdp.n_states), ax=ax, annotate=False, cmap="Greys", title=title)
     ax.set_facecolor("0.75")  # cells with no state (the cliff) show the background
 
 
@@ -178,7 +195,7 @@ def windy_gridworld(*, rng: RNGLike = None, runs: int = 100, episodes: int = 170
     labels = ("four moves", "king's moves (Exercise 6.9)")
     results = [
         td.sarsa(mdp, episodes=episodes, alpha=ALPHA, epsilon=EPSILON, runs=runs, rng=child)
-        for mdp, child in zip(worlds, _children(rng, 2), strict=True)
+        for mdp, child in zip(worlds, children(rng, 2), strict=True)
     ]
     fig = Figure(figsize=(12, 4.6), layout="constrained")
     curve_ax, grid_ax = fig.subplots(1, 2, width_ratios=(1, 1.15))
@@ -211,8 +228,10 @@ def windy_gridworld(*, rng: RNGLike = None, runs: int = 100, episodes: int = 170
     grid_ax.set_xlabel("wind strength (upward) of each column")
     grid_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=1, frameon=False)
     grid_ax.set_title(f"Greedy paths after {episodes} episodes (the most common)")
-    fig.suptitle(rf"Example 6.5: Sarsa on the windy gridworld ($\varepsilon$ = {EPSILON}, "
-                 rf"$\alpha$ = {ALPHA})")  # fmt: skip
+    fig.suptitle(
+        rf"Example 6.5: Sarsa on the windy gridworld ($\varepsilon$ = {EPSILON}, "
+        rf"$\alpha$ = {ALPHA})"
+    )
     data = {
         "cumulative_steps": np.stack(cumulative),
         "lengths": np.stack(lengths),
@@ -255,9 +274,8 @@ def cliff_walking(*, rng: RNGLike = None, runs: int = 1000, episodes: int = 500)
     fig = Figure(figsize=(8, 7.5), layout="constrained")
     curve_ax, grid_ax = fig.subplots(2, 1, height_ratios=(1.6, 1))
     returns, path_lengths, paths = [], [], []
-    for (label, method, color), child in zip(methods, _children(rng, 2), strict=True):
-        result = method(mdp, episodes=episodes, alpha=ALPHA, epsilon=EPSILON, runs=runs,
-                        rng=child)  # fmt: skip
+    for (label, method, color), child in zip(methods, children(rng, 2), strict=True):
+        result = method(mdp, episodes=episodes, alpha=ALPHA, epsilon=EPSILON, runs=runs, rng=child)
         plot.learning_curve(result.returns, ax=curve_ax, label=label, color=color)
         states, n = _greedy_paths(mdp, result.Q)
         returns.append(result.returns.mean(axis=0))
@@ -270,16 +288,19 @@ def cliff_walking(*, rng: RNGLike = None, runs: int = 1000, episodes: int = 500)
     curve_ax.legend(loc="lower right", frameon=False)
     curve_ax.set_title(f"Online performance (mean of {runs} runs, 95% band)")
     _blank_grid(grid_ax, mdp)
-    for (cells, count), (label, _, color), offset in zip(paths, methods, (-0.08, 0.08),
-                                                         strict=True):  # fmt: skip
+    for (cells, count), (label, _, color), offset in zip(
+        paths, methods, (-0.08, 0.08), strict=True
+    ):
         shifted = cells + np.array([offset, 0.0])  # keep overlapping stretches apart
         _draw_path(grid_ax, shifted, color=color, label=_path_label(label, cells, count, runs))
     _mark(grid_ax, {"S": (3, 0), "G": (3, 11)})
     grid_ax.text(5.5, 3, "The Cliff", ha="center", va="center", fontsize=12)
     grid_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=2, frameon=False)
     grid_ax.set_title(f"Greedy paths after {episodes} episodes (the most common)")
-    fig.suptitle(rf"Example 6.6: cliff walking ($\varepsilon$ = {EPSILON}, "
-                 rf"$\alpha$ = {ALPHA})")  # fmt: skip
+    fig.suptitle(
+        rf"Example 6.6: cliff walking ($\varepsilon$ = {EPSILON}, "
+        rf"$\alpha$ = {ALPHA})"
+    )
     data = {
         "returns": np.stack(returns),
         "path_lengths": np.stack(path_lengths),
@@ -332,7 +353,7 @@ def interim_asymptotic(
         n), the mean sum of rewards per episode of each method at each alpha.
     """
     mdp = envs.make("cliff-walking")
-    children = iter(_children(rng, 2 * len(FIGURE_6_3_METHODS) * len(alphas)))
+    streams = iter(children(rng, 2 * len(FIGURE_6_3_METHODS) * len(alphas)))
     burn_in = asymptotic_episodes // 2
     fig = Figure(figsize=(10, 5.5), layout="constrained")
     ax = fig.subplots()
@@ -341,16 +362,33 @@ def interim_asymptotic(
     for label, method in FIGURE_6_3_METHODS:
         early, late = [], []  # per run, one column per alpha
         for alpha in alphas:
-            short = method(mdp, episodes=interim_episodes, alpha=alpha, epsilon=EPSILON,
-                           runs=interim_runs, rng=next(children))  # fmt: skip
-            long = method(mdp, episodes=asymptotic_episodes, alpha=alpha, epsilon=EPSILON,
-                          runs=asymptotic_runs, rng=next(children))  # fmt: skip
+            short = method(
+                mdp,
+                episodes=interim_episodes,
+                alpha=alpha,
+                epsilon=EPSILON,
+                runs=interim_runs,
+                rng=next(streams),
+            )
+            long = method(
+                mdp,
+                episodes=asymptotic_episodes,
+                alpha=alpha,
+                epsilon=EPSILON,
+                runs=asymptotic_runs,
+                rng=next(streams),
+            )
             early.append(short.returns.mean(axis=1))
             late.append(long.returns[:, burn_in:].mean(axis=1))
         color, marker = styles[label]
-        for values, kind, line in ((late, "Asymptotic", "-"), (early, "Interim", "--")):
-            mean, _ = plot.learning_curve(np.stack(values, axis=1), alphas, ax=ax,
-                                          label=f"{kind} {label}", color=color)  # fmt: skip
+        curves: tuple[tuple[list[np.ndarray], str, LineStyleType], ...] = (
+            (late, "Asymptotic", "-"),
+            (early, "Interim", "--"),
+        )
+        for values, kind, line in curves:
+            mean, _ = plot.learning_curve(
+                np.stack(values, axis=1), alphas, ax=ax, label=f"{kind} {label}", color=color
+            )
             mean.set_linestyle(line)
             mean.set_marker(marker)
         interim.append(np.mean(early, axis=1))
@@ -377,8 +415,9 @@ def interim_asymptotic(
 
 
 # ---------------------------------------------------------------------- Figure 6.5
-def maximization_bias(*, rng: RNGLike = None, runs: int = 10_000,
-                      episodes: int = 300) -> FigureResult:  # fmt: skip
+def maximization_bias(
+    *, rng: RNGLike = None, runs: int = 10_000, episodes: int = 300
+) -> FigureResult:
     """Figure 6.5: Q-learning against Double Q-learning on the maximization-bias MDP.
 
     Both with epsilon = 0.1 and alpha = 0.1 (Example 6.7). An episode that goes left from A
@@ -402,14 +441,22 @@ def maximization_bias(*, rng: RNGLike = None, runs: int = 10_000,
         each episode, Q-learning first, then Double Q-learning.
     """
     mdp = envs.make("maximization-bias")
-    methods = (("Q-learning", td.q_learning, "C3"), ("Double Q-learning", td.double_q_learning,
-                                                     "C2"))  # fmt: skip
+    methods = (
+        ("Q-learning", td.q_learning, "C3"),
+        ("Double Q-learning", td.double_q_learning, "C2"),
+    )
     fig = Figure(figsize=(8, 5), layout="constrained")
     ax = fig.subplots()
     percent = []
-    for (label, method, color), child in zip(methods, _children(rng, 2), strict=True):
-        result = method(mdp, episodes=episodes, alpha=FIGURE_6_5_ALPHA,
-                        epsilon=FIGURE_6_5_EPSILON, runs=runs, rng=child)  # fmt: skip
+    for (label, method, color), child in zip(methods, children(rng, 2), strict=True):
+        result = method(
+            mdp,
+            episodes=episodes,
+            alpha=FIGURE_6_5_ALPHA,
+            epsilon=FIGURE_6_5_EPSILON,
+            runs=runs,
+            rng=child,
+        )
         left = 100.0 * (result.lengths == 2)  # left from A: A -> B -> end, two steps
         plot.learning_curve(left, ax=ax, label=label, color=color)
         percent.append(left.mean(axis=0))
@@ -421,8 +468,10 @@ def maximization_bias(*, rng: RNGLike = None, runs: int = 10_000,
     ax.set_xlabel("Episodes")
     ax.set_ylabel("% left actions\nfrom A")
     ax.legend(frameon=False)
-    ax.set_title(rf"Figure 6.5: maximization bias ($\varepsilon$ = {FIGURE_6_5_EPSILON}, "
-                 rf"$\alpha$ = {FIGURE_6_5_ALPHA}, {runs} runs, 95% bands)")  # fmt: skip
+    ax.set_title(
+        rf"Figure 6.5: maximization bias ($\varepsilon$ = {FIGURE_6_5_EPSILON}, "
+        rf"$\alpha$ = {FIGURE_6_5_ALPHA}, {runs} runs, 95% bands)"
+    )
     return FigureResult(fig, {"percent_left": np.stack(percent)})
 
 
@@ -457,16 +506,30 @@ def _increment_arrows(ax: Axes, mdp: FiniteMDP, dQ: np.ndarray, top: float) -> N
     Sarsa(lambda) (alpha (gamma lambda)^k far back along the path) still show.
     """
     s, a = np.nonzero(dQ > 0)
-    cells = mdp.grid_cells[s]
+    cells = _cells(mdp)[s]
     d = np.array([plot.DIRECTIONS[mdp.action_labels[i]] for i in a]).reshape(-1, 2)
     length = 0.2 + 0.3 * dQ[s, a] / top
-    ax.quiver(cells[:, 1], cells[:, 0], d[:, 0] * length, -d[:, 1] * length, angles="xy",
-              scale_units="xy", scale=1, pivot="tail", width=0.006, headwidth=3.5,
-              headlength=3.5, headaxislength=3, color="C3", zorder=4)  # fmt: skip
+    ax.quiver(
+        cells[:, 1],
+        cells[:, 0],
+        d[:, 0] * length,
+        -d[:, 1] * length,
+        angles="xy",
+        scale_units="xy",
+        scale=1,
+        pivot="tail",
+        width=0.006,
+        headwidth=3.5,
+        headlength=3.5,
+        headaxislength=3,
+        color="C3",
+        zorder=4,
+    )
 
 
-def sarsa_lambda_traces(*, rng: RNGLike = None, n: int = 10, lam: float = 0.9,
-                        alpha: float = 0.5) -> FigureResult:  # fmt: skip
+def sarsa_lambda_traces(
+    *, rng: RNGLike = None, n: int = 10, lam: float = 0.9, alpha: float = 0.5
+) -> FigureResult:
     """Example 12.1: the action values one episode increases, by Sarsa, n-step Sarsa, Sarsa(lambda).
 
     One episode on :data:`TRACES_MAP` (reward +1 on reaching G, 0 otherwise, gamma = 1,
@@ -497,7 +560,7 @@ def sarsa_lambda_traces(*, rng: RNGLike = None, n: int = 10, lam: float = 0.9,
     """
     mdp = envs.from_ascii(TRACES_MAP, step_reward=0.0, rewards={"G": 1.0}, name="traces-grid")
     seed = np.random.SeedSequence(int(np.random.default_rng(rng).integers(2**63)))
-    runs = (
+    runs: tuple[tuple[str, Callable[..., ControlResult], dict[str, Any]], ...] = (
         ("one-step Sarsa", td.sarsa, {}),
         (f"{n}-step Sarsa", td.n_step_sarsa, {"n": n}),
         (rf"Sarsa($\lambda$), $\lambda$ = {lam:g}", td.sarsa, {"lam": lam}),
@@ -505,36 +568,50 @@ def sarsa_lambda_traces(*, rng: RNGLike = None, n: int = 10, lam: float = 0.9,
     increments, paths = [], []
     for _, method, params in runs:
         recorder = _Recorder(mdp)
-        result = method(recorder, episodes=1, alpha=alpha, epsilon=EPSILON, gamma=1.0,
-                        rng=np.random.default_rng(seed), **params)  # fmt: skip
+        result = method(
+            recorder,
+            episodes=1,
+            alpha=alpha,
+            epsilon=EPSILON,
+            gamma=1.0,
+            rng=np.random.default_rng(seed),
+            **params,
+        )
         increments.append(result.Q)  # the values started at 0
         paths.append(recorder.path())
     states, actions = paths[0]
     same = all(np.array_equal(states, s) and np.array_equal(actions, a) for s, a in paths)
-    goal = tuple(mdp.grid_cells[np.flatnonzero(mdp.terminal)[0]])
-    cells = np.vstack([mdp.grid_cells[states], [goal]])
+    goal = tuple(_cells(mdp)[np.flatnonzero(mdp.terminal)[0]])
+    cells = np.vstack([_cells(mdp)[states], [goal]])
     fig = Figure(figsize=(15, 3.3), layout="constrained")
     axes = fig.subplots(1, 4)
     _blank_grid(axes[0], mdp, title=f"Path taken ({len(states)} steps)")
     segments = np.stack([cells[:-1], cells[1:]], axis=1)[..., ::-1]  # (x, y) = (col, row)
-    line = LineCollection(segments, cmap="viridis_r", linewidths=2.5, capstyle="round")
+    line = LineCollection(list(segments), cmap="viridis_r", linewidths=2.5, capstyle="round")
     line.set_array(np.arange(len(states)))
     axes[0].add_collection(line)
     axes[0].set_xlabel("yellow: first steps, dark: last steps")
     top = max(float(dQ.max()) for dQ in increments)
     for ax, (label, _, _), dQ in zip(axes[1:], runs, increments, strict=True):
-        image = plot.value_grid(mdp, dQ.max(axis=1), ax=ax, annotate=False, cmap="Blues",
-                                title=f"increased by {label}")  # fmt: skip
+        image = plot.value_grid(
+            mdp, dQ.max(axis=1), ax=ax, annotate=False, cmap="Blues", title=f"increased by {label}"
+        )
         image.set_clim(0, 2 * top)  # light shades, so that the arrows read
         _increment_arrows(ax, mdp, dQ, top)
         count = int((dQ > 0).sum())
         ax.set_xlabel(f"{count} action value{'s' if count > 1 else ''} increased")
     for ax in axes:
-        _mark(ax, {"S": tuple(mdp.grid_cells[states[0]]), "G": goal})
-    fig.suptitle(rf"Example 12.1: traces in a gridworld (one episode, $\alpha$ = {alpha:g}, "
-                 rf"reward 1 at G, 0 otherwise)")  # fmt: skip
-    data = {"states": states, "actions": actions, "increments": np.stack(increments),
-            "same_path": np.array(same)}  # fmt: skip
+        _mark(ax, {"S": tuple(_cells(mdp)[states[0]]), "G": goal})
+    fig.suptitle(
+        rf"Example 12.1: traces in a gridworld (one episode, $\alpha$ = {alpha:g}, "
+        rf"reward 1 at G, 0 otherwise)"
+    )
+    data = {
+        "states": states,
+        "actions": actions,
+        "increments": np.stack(increments),
+        "same_path": np.array(same),
+    }
     return FigureResult(fig, data)
 
 
@@ -560,10 +637,19 @@ FIGURES = (
         "Interim and asymptotic performance of TD control methods on cliff walking",
         "Figure 6.3, section 6.6",
         interim_asymptotic,
-        full={"interim_runs": 500, "interim_episodes": 100, "asymptotic_runs": 10,
-              "asymptotic_episodes": 1000},  # fmt: skip
-        quick={"interim_runs": 100, "interim_episodes": 100, "asymptotic_runs": 10,
-               "asymptotic_episodes": 200, "alphas": (0.2, 0.6, 1.0)},  # fmt: skip
+        full={
+            "interim_runs": 500,
+            "interim_episodes": 100,
+            "asymptotic_runs": 10,
+            "asymptotic_episodes": 1000,
+        },
+        quick={
+            "interim_runs": 100,
+            "interim_episodes": 100,
+            "asymptotic_runs": 10,
+            "asymptotic_episodes": 200,
+            "alphas": (0.2, 0.6, 1.0),
+        },
     ),
     FigureSpec(
         "td-maximization-bias",

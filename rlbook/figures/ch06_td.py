@@ -28,7 +28,8 @@ from rlbook import dp, envs, mc, plot, td
 from rlbook import policy as pol
 from rlbook._validation import RNGLike
 from rlbook.figures import FigureResult, FigureSpec
-from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
+from rlbook.figures._seeds import restart_seed, shared_seed
+from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, walk_19
 
 #: The episodes after which Example 6.2's left panel shows the TD(0) estimates.
 EXAMPLE_6_2_SNAPSHOTS = (0, 1, 10, 100)
@@ -79,7 +80,7 @@ def random_walk_td(*, rng: RNGLike = None, runs: int = 100, episodes: int = 100)
     mdp, pi, v_true, states = _walk_5()
     initial = 0.5
     single, shared = np.random.default_rng(rng).spawn(2)
-    seed = shared.bit_generator.seed_seq  # every curve restarts from it: the same episodes
+    seed = restart_seed(shared)  # every curve restarts from it: the same episodes
     one = td.prediction(mdp, pi, episodes=episodes, alpha=0.1, initial=initial, rng=single)
     snapshots = [k for k in EXAMPLE_6_2_SNAPSHOTS if k <= episodes]
     estimates = one.history[snapshots][:, states]
@@ -97,19 +98,38 @@ def random_walk_td(*, rng: RNGLike = None, runs: int = 100, episodes: int = 100)
     left.set_title(r"TD(0), $\alpha = 0.1$, one run")
     td_rms = []
     for i, alpha in enumerate(EXAMPLE_6_2_TD_ALPHAS):
-        result = td.prediction(mdp, pi, episodes=episodes, alpha=alpha, initial=initial,
-                               runs=runs, rng=seed)  # fmt: skip
+        result = td.prediction(
+            mdp, pi, episodes=episodes, alpha=alpha, initial=initial, runs=runs, rng=seed
+        )
         error = result.rms_error(v_true, states)
-        plot.learning_curve(error, np.arange(episodes + 1), ax=right, color=f"C{i}",
-                            label=rf"TD, $\alpha = {alpha:g}$")  # fmt: skip
+        plot.learning_curve(
+            error,
+            np.arange(episodes + 1),
+            ax=right,
+            color=f"C{i}",
+            label=rf"TD, $\alpha = {alpha:g}$",
+        )
         td_rms.append(error.mean(axis=0))
     mc_rms = []
     for i, alpha in enumerate(EXAMPLE_6_2_MC_ALPHAS, start=len(EXAMPLE_6_2_TD_ALPHAS)):
-        result = mc.prediction(mdp, pi, episodes=episodes, alpha=alpha, first_visit=False,
-                               initial=initial, runs=runs, rng=seed)  # fmt: skip
+        result = mc.prediction(
+            mdp,
+            pi,
+            episodes=episodes,
+            alpha=alpha,
+            first_visit=False,
+            initial=initial,
+            runs=runs,
+            rng=seed,
+        )
         error = result.rms_error(v_true, states)
-        line, _ = plot.learning_curve(error, np.arange(episodes + 1), ax=right, color=f"C{i}",
-                                      label=rf"MC, $\alpha = {alpha:g}$")  # fmt: skip
+        line, _ = plot.learning_curve(
+            error,
+            np.arange(episodes + 1),
+            ax=right,
+            color=f"C{i}",
+            label=rf"MC, $\alpha = {alpha:g}$",
+        )
         line.set_linestyle("--")
         mc_rms.append(error.mean(axis=0))
     right.set_xlim(0, episodes)
@@ -173,8 +193,17 @@ def batch_updating(
     data: dict[str, np.ndarray] = {"episodes": np.arange(episodes + 1)}
     converged = True
     for method, label in (("td", "batch TD"), ("mc", "batch MC")):
-        result = td.batch_prediction(mdp, pi, episodes=episodes, alpha=alpha, method=method,
-                                     tol=tol, initial=0.5, runs=runs, rng=seed)  # fmt: skip
+        result = td.batch_prediction(
+            mdp,
+            pi,
+            episodes=episodes,
+            alpha=alpha,
+            method=method,
+            tol=tol,
+            initial=0.5,
+            runs=runs,
+            rng=seed,
+        )
         error = result.rms_error(v_true, states)
         plot.learning_curve(error, np.arange(episodes + 1), ax=ax, label=label)
         data[f"{method}_rms"] = error.mean(axis=0)
@@ -185,8 +214,10 @@ def batch_updating(
     ax.set_xlabel("Walks / Episodes")
     ax.set_ylabel("RMS error,\naveraged over states")
     ax.legend(frameon=False)
-    ax.set_title(rf"Figure 6.2: batch training on the random walk ($\alpha = {alpha:g}$, "
-                 f"{runs} runs)")  # fmt: skip
+    ax.set_title(
+        rf"Figure 6.2: batch training on the random walk ($\alpha = {alpha:g}$, "
+        f"{runs} runs)"
+    )
     return FigureResult(fig, data)
 
 
@@ -222,11 +253,22 @@ def nstep_random_walk(
     """
     mdp, pi, v_true = walk_19()
     seed = shared_seed(rng)
-    rms = np.stack([
-        step_size_sweep(td.n_step_prediction, mdp, pi, v_true, alphas=alphas, n=n,
-                        episodes=episodes, runs=runs, rng=seed).mean(axis=0)
-        for n in FIGURE_7_2_NS
-    ])  # fmt: skip
+    rms = np.stack(
+        [
+            step_size_sweep(
+                td.n_step_prediction,
+                mdp,
+                pi,
+                v_true,
+                alphas=alphas,
+                n=n,
+                episodes=episodes,
+                runs=runs,
+                rng=seed,
+            ).mean(axis=0)
+            for n in FIGURE_7_2_NS
+        ]
+    )
     fig = Figure(figsize=(8.5, 5.2), layout="constrained")
     ax = fig.subplots()
     draw_sweep(ax, alphas, rms, [f"n = {n}" for n in FIGURE_7_2_NS])

@@ -29,7 +29,8 @@ from matplotlib.figure import Figure
 from rlbook import td
 from rlbook._validation import RNGLike
 from rlbook.figures import FigureResult, FigureSpec
-from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, shared_seed, step_size_sweep, walk_19
+from rlbook.figures._seeds import shared_seed
+from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, walk_19
 from rlbook.td.prediction import _visit  # the package's own trace rule, for the trace panel
 
 #: The lambdas of Figures 12.3, 12.6 and 12.8.
@@ -56,11 +57,23 @@ def _lambda_sweep(
     """The sweep of ``method`` over FIGURE_12_LAMBDAS x ``alphas``, drawn as Figure ``number``."""
     mdp, pi, v_true = walk_19()
     seed = shared_seed(rng)
-    rms = np.stack([
-        step_size_sweep(method, mdp, pi, v_true, alphas=alphas, lam=lam, episodes=episodes,
-                        runs=runs, rng=seed, **params).mean(axis=0)
-        for lam in FIGURE_12_LAMBDAS
-    ])  # fmt: skip
+    rms = np.stack(
+        [
+            step_size_sweep(
+                method,
+                mdp,
+                pi,
+                v_true,
+                alphas=alphas,
+                lam=lam,
+                episodes=episodes,
+                runs=runs,
+                rng=seed,
+                **params,
+            ).mean(axis=0)
+            for lam in FIGURE_12_LAMBDAS
+        ]
+    )
     fig = Figure(figsize=(8.5, 5.2), layout="constrained")
     ax = fig.subplots()
     draw_sweep(ax, alphas, rms, [rf"$\lambda = {lam:g}$" for lam in FIGURE_12_LAMBDAS])
@@ -99,8 +112,15 @@ def lambda_return_random_walk(
     FigureResult
         ``data``: ``lam`` (8,), ``alphas`` (A,) and ``rms`` (8, A), the mean errors.
     """
-    return _lambda_sweep(td.lambda_return_prediction, "12.3", "the offline λ-return algorithm",
-                         rng=rng, runs=runs, episodes=episodes, alphas=alphas)  # fmt: skip
+    return _lambda_sweep(
+        td.lambda_return_prediction,
+        "12.3",
+        "the offline λ-return algorithm",
+        rng=rng,
+        runs=runs,
+        episodes=episodes,
+        alphas=alphas,
+    )
 
 
 def td_lambda_random_walk(
@@ -128,9 +148,16 @@ def td_lambda_random_walk(
     FigureResult
         ``data``: ``lam`` (8,), ``alphas`` (A,) and ``rms`` (8, A), the mean errors.
     """
-    return _lambda_sweep(td.prediction, "12.6", "TD(λ) with accumulating traces", rng=rng,
-                         runs=runs, episodes=episodes, alphas=alphas,
-                         trace="accumulating")  # fmt: skip
+    return _lambda_sweep(
+        td.prediction,
+        "12.6",
+        "TD(λ) with accumulating traces",
+        rng=rng,
+        runs=runs,
+        episodes=episodes,
+        alphas=alphas,
+        trace="accumulating",
+    )
 
 
 def true_online_random_walk(
@@ -158,12 +185,20 @@ def true_online_random_walk(
     FigureResult
         ``data``: ``lam`` (8,), ``alphas`` (A,) and ``rms`` (8, A), the mean errors.
     """
-    return _lambda_sweep(td.true_online_prediction, "12.8", "true online TD(λ)", rng=rng,
-                         runs=runs, episodes=episodes, alphas=alphas)  # fmt: skip
+    return _lambda_sweep(
+        td.true_online_prediction,
+        "12.8",
+        "true online TD(λ)",
+        rng=rng,
+        runs=runs,
+        episodes=episodes,
+        alphas=alphas,
+    )
 
 
-def trace_over_time(visits: tuple[int, ...], steps: int, *, decay: float,
-                    alpha: float) -> np.ndarray:  # fmt: skip
+def trace_over_time(
+    visits: tuple[int, ...], steps: int, *, decay: float, alpha: float
+) -> np.ndarray:
     """The trace of one state visited at ``visits``, for each kind, with rlbook's trace rule.
 
     Every step decays the trace, z <- gamma lam z, then a visit bumps it as
@@ -234,25 +269,43 @@ def traces_compared(
     """
     mdp, pi, v_true = walk_19()
     seed = shared_seed(rng)
-    sweep = {"alphas": alphas, "lam": lam, "episodes": episodes, "runs": runs, "rng": seed}
-    rms = np.stack([step_size_sweep(td.prediction, mdp, pi, v_true, trace=kind,
-                                    **sweep).mean(axis=0)
-                    for kind in TRACE_KINDS])  # fmt: skip
+    sweep: dict[str, Any] = {
+        "alphas": alphas,
+        "lam": lam,
+        "episodes": episodes,
+        "runs": runs,
+        "rng": seed,
+    }
+    rms = np.stack(
+        [
+            step_size_sweep(td.prediction, mdp, pi, v_true, trace=kind, **sweep).mean(axis=0)
+            for kind in TRACE_KINDS
+        ]
+    )
     true_online = step_size_sweep(td.true_online_prediction, mdp, pi, v_true, **sweep)
     true_online = true_online.mean(axis=0)
     fig = Figure(figsize=(13, 4.8), layout="constrained")
     left, right = fig.subplots(1, 2)
     draw_sweep(left, alphas, rms, [f"TD(λ), {kind}" for kind in TRACE_KINDS])
-    left.plot(alphas, np.where(np.isfinite(true_online), true_online, np.nan), "k--",
-              label="true online TD(λ)")  # fmt: skip
+    left.plot(
+        alphas,
+        np.where(np.isfinite(true_online), true_online, np.nan),
+        "k--",
+        label="true online TD(λ)",
+    )
     left.set_ylabel(f"Average RMS error over 19 states\nand first {episodes} episodes")
     left.legend(frameon=False, loc="upper right")
     left.set_title(rf"Online TD(λ) with three traces, $\lambda = {lam:g}$ ({runs} runs)")
     steps = 30
     z = trace_over_time(TRACE_VISITS, steps, decay=0.8, alpha=0.5)
     for k, kind in enumerate(TRACE_KINDS):
-        right.plot(np.arange(steps), z[k], marker=".", color=f"C{k}",
-                   label=kind + (r" ($\alpha = 0.5$)" if kind == "dutch" else ""))  # fmt: skip
+        right.plot(
+            np.arange(steps),
+            z[k],
+            marker=".",
+            color=f"C{k}",
+            label=kind + (r" ($\alpha = 0.5$)" if kind == "dutch" else ""),
+        )
     right.vlines(TRACE_VISITS, -0.25, -0.05, color="k", linewidth=1.5, label="visits")
     right.axhline(0, color="0.6", linewidth=0.8)
     right.set_ylim(-0.3, None)
