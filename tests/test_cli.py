@@ -62,9 +62,20 @@ def test_policy_evaluation_of_the_random_policy(capsys):
 def test_env_options_json_and_plot(capsys, tmp_path):
     path, png = tmp_path / "g.json", tmp_path / "g.png"
     status, _, err = run(
-        capsys, "solve", "value-iteration", "--env", "gambler", "--env-opt", "ph=0.25",
-        "--tol", "1e-12", "--json", str(path), "--plot", str(png),
-    )  # fmt: skip
+        capsys,
+        "solve",
+        "value-iteration",
+        "--env",
+        "gambler",
+        "--env-opt",
+        "ph=0.25",
+        "--tol",
+        "1e-12",
+        "--json",
+        str(path),
+        "--plot",
+        str(png),
+    )
     assert status == 0, err
     payload = json.loads(path.read_text())
     assert payload["parameters"]["tol"] == 1e-12
@@ -93,7 +104,7 @@ def test_env_options_json_and_plot(capsys, tmp_path):
     ],
 )
 def test_bad_input_is_one_line_on_stderr_and_status_2(capsys, argv, fragment):
-    status, out, err = run(capsys, *argv)
+    status, _, err = run(capsys, *argv)
     assert status == 2
     assert fragment in one_error_line(err)
 
@@ -106,7 +117,7 @@ def test_only_close_names_are_suggested(capsys, argv):
 
 
 def test_figures_command_writes_png_and_gallery(capsys, tmp_path):
-    status, out, err = run(
+    status, _, err = run(
         capsys, "figures", "dp-gridworld-policy-evaluation", "--quick", "--out", str(tmp_path)
     )
     assert status == 0, err
@@ -119,8 +130,10 @@ def test_figures_command_writes_png_and_gallery(capsys, tmp_path):
 def test_console_entry_point_exit_status():
     done = subprocess.run(
         [sys.executable, "-m", "rlbook", "solve", "value-iteration", "--env", "nope"],
-        capture_output=True, text=True, check=False,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 2
     assert len(done.stderr.strip().splitlines()) == 1
     done = subprocess.run(
@@ -141,7 +154,7 @@ def test_progress_bar_is_on_stderr_and_only_on_a_terminal_unless_forced(capsys, 
     assert status == 0 and err == ""  # stderr is not a terminal here
     status, forced_out, forced_err = run(capsys, *argv, "--progress")
     assert status == 0 and forced_out == out  # the same seed, the same report
-    assert "100%" in forced_err
+    assert "%|" in forced_err  # tqdm's bar
     status, _, err = run(capsys, *argv, "--no-progress")
     assert status == 0 and err == ""
 
@@ -150,9 +163,22 @@ def test_progress_bar_is_on_stderr_and_only_on_a_terminal_unless_forced(capsys, 
 def test_run_epsilon_greedy_summary_json_and_plot(capsys, tmp_path):
     path, png = tmp_path / "b.json", tmp_path / "b.png"
     status, out, err = run(
-        capsys, "run", "epsilon-greedy", "--env", "testbed", "--epsilon", "0.1",
-        "--runs", "200", "--steps", "300", "--json", str(path), "--plot", str(png),
-    )  # fmt: skip
+        capsys,
+        "run",
+        "epsilon-greedy",
+        "--env",
+        "testbed",
+        "--epsilon",
+        "0.1",
+        "--runs",
+        "200",
+        "--steps",
+        "300",
+        "--json",
+        str(path),
+        "--plot",
+        str(png),
+    )
     assert status == 0, err
     assert "200 runs x 300 steps" in out and "% optimal action" in out
     payload = json.loads(path.read_text())
@@ -178,9 +204,20 @@ def test_run_every_bandit_method_with_its_defaults(capsys):
 def test_binary_bandit_with_p_option(capsys, tmp_path):
     path = tmp_path / "a.json"
     status, _, err = run(
-        capsys, "run", "learning-automaton", "--env", "binary", "--p", "0.3,0.9",
-        "--runs", "100", "--steps", "200", "--json", str(path),
-    )  # fmt: skip
+        capsys,
+        "run",
+        "learning-automaton",
+        "--env",
+        "binary",
+        "--p",
+        "0.3,0.9",
+        "--runs",
+        "100",
+        "--steps",
+        "200",
+        "--json",
+        str(path),
+    )
     assert status == 0, err
     assert json.loads(path.read_text())["summary"]["optimal_fraction"] > 0.8
 
@@ -207,8 +244,9 @@ def test_bandit_bad_input(capsys, argv, fragment):
 # ---------------------------------------------------------------------- learning
 def test_run_sarsa_on_the_gridworld_with_its_defaults(capsys, tmp_path):
     path, png = tmp_path / "s.json", tmp_path / "s.png"
-    status, out, err = run(capsys, "run", "sarsa", "--env", "gridworld", "--json", str(path),
-                           "--plot", str(png))  # fmt: skip
+    status, out, err = run(
+        capsys, "run", "sarsa", "--env", "gridworld", "--json", str(path), "--plot", str(png)
+    )
     assert status == 0, err
     assert "10 runs x 500 episodes" in out and "episode length" in out
     policy = out.split("Greedy policy of Q")[1].split("Its values")[0].splitlines()[1:5]
@@ -224,8 +262,19 @@ def test_run_sarsa_on_the_gridworld_with_its_defaults(capsys, tmp_path):
 
 def test_run_td_prediction_reports_the_error_against_dp(capsys, tmp_path):
     path = tmp_path / "td.json"
-    status, out, err = run(capsys, "run", "td-prediction", "--env", "random-walk", "--alpha",
-                           "0.05", "--episodes", "300", "--json", str(path))  # fmt: skip
+    status, out, err = run(
+        capsys,
+        "run",
+        "td-prediction",
+        "--env",
+        "random-walk",
+        "--alpha",
+        "0.05",
+        "--episodes",
+        "300",
+        "--json",
+        str(path),
+    )
     assert status == 0, err
     payload = json.loads(path.read_text())
     np.testing.assert_allclose(payload["v_pi"][1:-1], np.arange(1, 6) / 6)
@@ -238,8 +287,10 @@ def test_run_td_prediction_reports_the_error_against_dp(capsys, tmp_path):
         (["run", "sarsa", "--env", "gridworld", "--alpha", "0"], "alpha"),
         (["run", "sarsa", "--env", "gridworld", "--epsilon", "-0.1"], "epsilon"),
         (["run", "sarsa", "--env", "gridworld", "--lam", "1.5"], "lam"),
-        (["run", "sarsa", "--env", "gridworld", "--lam", "0.5", "--trace", "dutc"],
-         "did you mean 'dutch'"),
+        (
+            ["run", "sarsa", "--env", "gridworld", "--lam", "0.5", "--trace", "dutc"],
+            "did you mean 'dutch'",
+        ),
         (["run", "sarsa", "--env", "gridworld", "--epsilonn", "0.1"], "--epsilonn"),
         (["run", "sarsa", "--env", "grid-world"], "did you mean 'gridworld'"),
         (["run", "sarsaa", "--env", "gridworld"], "did you mean 'sarsa'"),
@@ -256,10 +307,29 @@ def test_every_learning_method_runs_from_the_command_line(capsys):
     from rlbook.cli import catalogue as algorithms
 
     names = algorithms.names("learning")
-    assert {"sarsa", "q-learning", "double-q-learning", "q-lambda", "actor-critic",
-            "td-prediction", "mc-prediction", "mc-exploring-starts"} <= set(names)  # fmt: skip
+    assert {
+        "sarsa",
+        "q-learning",
+        "double-q-learning",
+        "q-lambda",
+        "actor-critic",
+        "td-prediction",
+        "mc-prediction",
+        "mc-exploring-starts",
+    } <= set(names)
     for name in names:
-        status, out, err = run(capsys, "run", name, "--env", "gridworld", "--episodes", "20",
-                               "--runs", "2", "--max-steps", "200")  # fmt: skip
+        status, out, err = run(
+            capsys,
+            "run",
+            name,
+            "--env",
+            "gridworld",
+            "--episodes",
+            "20",
+            "--runs",
+            "2",
+            "--max-steps",
+            "200",
+        )
         assert status == 0, (name, err)
         assert "2 runs x 20 episodes" in out

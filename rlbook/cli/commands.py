@@ -174,16 +174,23 @@ def _env_options(pairs: Sequence[str]) -> dict[str, Any]:
     return options
 
 
+def _show_progress(enabled: bool | None) -> bool:
+    """``--progress``/``--no-progress``, or by default whether stderr is a terminal.
+
+    Bars only on a terminal keep pipes, tests and CI logs clean.
+    """
+    return sys.stderr.isatty() if enabled is None else enabled
+
+
 class _Progress:
     """A progress bar on stderr (``tqdm.auto``), fed as ``progress(done, total)``.
 
-    That is the callback the bandit methods take; learning methods are watched through
-    :class:`_CountingEnv`. The bar is made on the first call, so a command that reports no
-    progress (a DP solve) draws none. ``enabled=None`` draws it only when stderr is a
-    terminal, which keeps pipes, tests and CI logs clean; True forces it, False hides it.
+    That is the callback the bandit methods take (the learning methods take
+    ``progress=True`` and draw their own). The bar is made on the first call, so a command
+    that reports no progress draws none.
     """
 
-    def __init__(self, label: str, unit: str, enabled: bool | None) -> None:
+    def __init__(self, label: str, unit: str, enabled: bool) -> None:
         self.label, self.unit, self.enabled = label, unit, enabled
         self._bar: Any = None
 
@@ -194,7 +201,7 @@ class _Progress:
                 desc=self.label,
                 unit=self.unit,
                 file=sys.stderr,
-                disable=None if self.enabled is None else not self.enabled,
+                disable=not self.enabled,
                 dynamic_ncols=True,
             )
         self._bar.update(done - self._bar.n)
@@ -202,27 +209,6 @@ class _Progress:
     def close(self) -> None:
         if self._bar is not None:
             self._bar.close()
-
-
-class _CountingEnv:
-    """A simulator seen through a counter of the episodes it starts, for the progress bar.
-
-    Learning methods never print; the command line watches their ``reset`` calls instead.
-    """
-
-    def __init__(self, env: Any, total: int, progress: _Progress) -> None:
-        self._env, self._total, self._progress, self._started = env, total, progress, 0
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self._env, name)
-
-    def reset(self, rng: Any = None, size: int | None = None) -> Any:
-        self._started += 1 if size is None else int(size)
-        self._progress(min(self._started, self._total), self._total)
-        return self._env.reset(rng, size)
-
-    def step(self, s: Any, a: Any, rng: Any = None) -> Any:
-        return self._env.step(s, a, rng)
 
 
 # ---------------------------------------------------------------------- commands
@@ -295,7 +281,7 @@ def _algorithm_parser(
 
 
 def _call(
-    algorithm: algorithms.Algorithm, options: argparse.Namespace, progress: _Progress
+    algorithm: algorithms.Algorithm, options: argparse.Namespace
 ) -> tuple[Any, Any, dict[str, Any], tuple[np.ndarray, ...]]:
     """Build the problem and run the algorithm: (problem, result, its kwargs, its policies)."""
     function = algorithm.load()
@@ -312,18 +298,15 @@ def _call(
     }
     if "rng" in params:
         kwargs["rng"] = options.seed
-    if "progress" in params:
-        kwargs["progress"] = progress
-    if algorithm.kind == "learning":
-        total = kwargs.get("episodes", 1) * kwargs.get("runs", 1)
-        env = _CountingEnv(problem, total, progress)
-    else:
-        env = problem
+    show = _show_progress(options.show_progress)
+    bar = _Progress(algorithm.name, "step", show)
+    if "progress" in params:  # a callback for the bandit methods, a flag for the others
+        kwargs["progress"] = bar if algorithm.kind == "bandit" else show
     policies = _policies(algorithm.policy, problem)
     try:
-        return problem, function(env, *policies, **kwargs), kwargs, policies
+        return problem, function(problem, *policies, **kwargs), kwargs, policies
     finally:
-        progress.close()
+        bar.close()
 
 
 def _policies(which: str | None, mdp: Any) -> tuple[np.ndarray, ...]:
@@ -352,9 +335,7 @@ def _cmd_algorithm(args: argparse.Namespace, kind: str | None) -> int:
     if env is not None:
         algorithm.problems.get(env)  # an unknown name is a ValueError with "did you mean"
     options = _algorithm_parser(args.command, algorithm, env).parse_args(args.options)
-    unit = "step" if algorithm.kind == "bandit" else "episode"
-    progress = _Progress(algorithm.name, unit, enabled=options.show_progress)
-    problem, result, kwargs, policies = _call(algorithm, options, progress)
+    problem, result, kwargs, policies = _call(algorithm, options)
     evaluated = policies[0] if policies else None
     run = Run(
         algorithm, options.env, problem, result, kwargs, options.json, options.plot, evaluated
@@ -370,7 +351,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     for name in args.names:
         declared.get(name)  # an unknown name is a ValueError with "did you mean"
     chosen = args.names or declared.names()
-    disable = None if args.show_progress is None else not args.show_progress
+    disable = not _show_progress(args.show_progress)
     bar = tqdm(chosen, unit="figure", file=sys.stderr, disable=disable, dynamic_ncols=True)
     for name in bar:
         bar.set_description_str(name)
