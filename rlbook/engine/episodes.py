@@ -35,8 +35,8 @@ import dataclasses
 from typing import Any
 
 import gymnasium as gym
-from tqdm.auto import tqdm
 import numpy as np
+from tqdm.auto import tqdm
 
 from rlbook._arrays import readonly
 from rlbook._typing import (
@@ -151,9 +151,9 @@ class Episodes:
         self._bar = tqdm(
             total=self.runs * self.episodes, unit="episode", leave=False, disable=not progress
         )
-        # A FiniteMDP is sampled directly, after one cheap check of the whole batch.
-        self._allowed = env.allowed.ravel() if isinstance(env, FiniteMDP) else None
-        self._stateful = isinstance(env, StatefulSimulator)
+        # A FiniteMDP is sampled directly, after one cheap check of the whole batch (A(s) flat).
+        self._mdp = (env, env.allowed.ravel()) if isinstance(env, FiniteMDP) else None
+        self._stateful = env if isinstance(env, StatefulSimulator) else None
 
     @property
     def active(self) -> np.ndarray:
@@ -184,8 +184,8 @@ class Episodes:
         t, active, episode = self.t, self._active, self.episode
         self._G += r  # the sums of runs that are no longer active are never recorded
         truncated = t >= self.max_steps - 1
-        if self._stateful:
-            truncated |= self.env.truncated  # a gymnasium time limit
+        if self._stateful is not None:
+            truncated |= self._stateful.truncated  # a gymnasium time limit
         truncated &= ~terminated
         ended = terminated | truncated
         self.steps += 1
@@ -215,14 +215,15 @@ class Episodes:
 
     def _simulate(self, s: np.ndarray, a: np.ndarray) -> Step:
         """``env.step(s, a, rng)``; a FiniteMDP's batch is checked at once, then sampled."""
-        if self._allowed is None or a.dtype.kind not in "iu" or a.shape != s.shape:
+        if self._mdp is None or a.dtype.kind not in "iu" or a.shape != s.shape:
             return self.env.step(s, a, self.rng)
-        n = self.env.n_actions
+        mdp, allowed = self._mdp
+        n = mdp.n_actions
         idx = s * n + a
         in_range = a.view(f"u{a.itemsize}").max() < n  # a negative action reads as a large one
-        if not (in_range and self._allowed[idx].all()):
+        if not (in_range and allowed[idx].all()):
             return self.env.step(s, a, self.rng)  # which raises the error that names the action
-        return self.env._outcomes(idx, self.rng)
+        return mdp._outcomes(idx, self.rng)
 
 
 def _restart(

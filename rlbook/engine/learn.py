@@ -34,7 +34,29 @@ Epsilon = float | Callable[[np.ndarray], np.ndarray]
 
 @dataclasses.dataclass(frozen=True)
 class Setup:
-    """The checked common keywords of one call of a learning method."""
+    """The checked common keywords of one call of a learning method.
+
+    Attributes
+    ----------
+    env : DiscreteSimulator
+        The batched simulator learned on (see :func:`rlbook.engine.episodes.simulator`).
+    runs : int
+        Independent runs (1 when the call had ``runs=None``).
+    squeeze : bool
+        Whether the call had ``runs=None``: its result then has no runs axis.
+    gamma : float
+        The discount in use.
+    rng : numpy.random.Generator
+        The randomness of the whole call, normalised once.
+    seed : int or None
+        The int seed the call was given, recorded in its result.
+    episodes : int
+        Episodes per run.
+    max_steps : int or None
+        Cap on an episode's length (a truncation).
+    progress : bool
+        Show a progress bar of the episodes played.
+    """
 
     env: DiscreteSimulator
     runs: int
@@ -47,7 +69,13 @@ class Setup:
     progress: bool = False
 
     def episodes_loop(self) -> Episodes:
-        """A fresh lockstep loop over this call's runs and episodes."""
+        """A fresh lockstep loop over this call's runs and episodes.
+
+        Returns
+        -------
+        Episodes
+            The loop, every run at the start state of its first episode.
+        """
         return Episodes(
             self.env,
             episodes=self.episodes,
@@ -90,6 +118,7 @@ def setup(
     Returns
     -------
     Setup
+        The checked keywords, with ``rng`` a Generator and the simulator of ``env``.
     """
     from rlbook._validation import check_rng
 
@@ -117,7 +146,24 @@ def setup(
 
 
 def initial_table(name: str, initial: Any, shape: tuple[int, ...], runs: int) -> np.ndarray:
-    """Initial estimates of ``shape`` (e.g. (S, A)) for every run: a number or an array."""
+    """Initial estimates of ``shape`` (e.g. (S, A)) for every run: a number or an array.
+
+    Parameters
+    ----------
+    name : str
+        The keyword's name, for the error messages.
+    initial : float or array_like
+        One number for every entry, or an array of shape ``shape``; finite.
+    shape : tuple of int
+        The shape of one run's table.
+    runs : int
+        The number of runs.
+
+    Returns
+    -------
+    ndarray, shape (runs, *shape)
+        A fresh table per run, each a copy of ``initial``.
+    """
     value = np.asarray(initial, dtype=float)
     if value.ndim and value.shape != shape:
         raise ValueError(f"{name} must be a number or an array of shape {shape}, got {value.shape}")
@@ -127,19 +173,57 @@ def initial_table(name: str, initial: Any, shape: tuple[int, ...], runs: int) ->
 
 
 def check_alpha(alpha: float, name: str = "alpha") -> float:
-    """A step size in (0, 1]."""
+    """A step size alpha in (0, 1], or a ValueError that names it.
+
+    Parameters
+    ----------
+    alpha : float
+        The step size given.
+    name : str
+        Its keyword, for the message (``alpha_w``, ``alpha_theta``, ...).
+
+    Returns
+    -------
+    float
+        ``alpha``, as a float.
+    """
     return check_step_size(name, alpha)
 
 
 def check_epsilon(epsilon: Epsilon) -> Epsilon:
-    """A number in [0, 1], or a callable schedule of the episode index (checked when used)."""
+    """An exploration rate: a number in [0, 1], or a schedule of the episode index.
+
+    Parameters
+    ----------
+    epsilon : float or callable
+        The rate, or ``epsilon(episode) -> rate`` (a schedule is checked when it is used, by
+        :func:`epsilon_at`).
+
+    Returns
+    -------
+    float or callable
+        The checked rate, or the schedule itself.
+    """
     if callable(epsilon):
         return epsilon
     return check_probability("epsilon", epsilon)
 
 
 def epsilon_at(epsilon: Epsilon, episode: np.ndarray) -> np.ndarray | float:
-    """The exploration rate of each run at its current ``episode`` (schedules are called)."""
+    """The exploration rate of each run at its current ``episode`` (schedules are called).
+
+    Parameters
+    ----------
+    epsilon : float or callable
+        A rate (checked by :func:`check_epsilon`), or a schedule ``epsilon(episode)``.
+    episode : ndarray of int, shape (runs,)
+        The index of each run's current episode.
+
+    Returns
+    -------
+    float or ndarray, shape (runs,)
+        The rate itself, or the schedule's rate for each run, checked to be in [0, 1].
+    """
     if not callable(epsilon):
         return epsilon
     value = np.broadcast_to(np.asarray(epsilon(episode), dtype=float), episode.shape)
@@ -151,7 +235,18 @@ def epsilon_at(epsilon: Epsilon, episode: np.ndarray) -> np.ndarray | float:
 
 
 def action_mask(env: Any) -> np.ndarray | None:
-    """``env.allowed``, or None when every action is allowed everywhere (the fast path)."""
+    """``env.allowed``, or None when every action is allowed everywhere (the fast path).
+
+    Parameters
+    ----------
+    env : DiscreteSimulator
+        The simulator, with its (S, A) table ``allowed`` of A(s).
+
+    Returns
+    -------
+    ndarray of bool, shape (S, A), or None
+        A(s) as a mask, or None when A(s) is every action in every state.
+    """
     allowed = np.asarray(env.allowed)
     return None if allowed.all() else allowed
 
@@ -162,12 +257,27 @@ def choose_epsilon_greedy(
     """A ~ epsilon-greedy over the action values ``q`` (runs, A) of every run's state.
 
     With probability epsilon (per run) an action drawn uniformly from A(s), else a greedy one,
-    ties broken at random (:func:`rlbook.policy.greedy_action`); ``mask`` is A(s) of every
-    run (runs, A), or None when all actions are allowed. Random numbers: the greedy ties, one
-    uniform per run for the coin, one per exploring run for its action.
+    ties broken at random (:func:`rlbook.policy.greedy_action`). Random numbers: the greedy
+    ties, one uniform per run for the coin, one per exploring run for its action.
+
+    Parameters
+    ----------
+    q : ndarray, shape (runs, A)
+        Q(S, .) of every run's state S.
+    mask : ndarray of bool, shape (runs, A), or None
+        A(S) of every run's state, or None when all actions are allowed.
+    epsilon : float or ndarray, shape (runs,)
+        The exploration rate (of each run).
+    rng : numpy.random.Generator
+        The randomness of the choice.
+
+    Returns
+    -------
+    ndarray of int, shape (runs,)
+        One action per run.
     """
     a = _policy.greedy_action(q, mask, rng)
-    explore = (rng.random(q.shape[0]) < epsilon).nonzero()[0]
+    explore = np.flatnonzero(rng.random(q.shape[0]) < epsilon)
     if explore.size:
         a[explore] = (
             rng.integers(q.shape[1], size=explore.size)
@@ -186,8 +296,25 @@ def epsilon_greedy_actions(
 ) -> np.ndarray:
     """A ~ epsilon-greedy(Q[run, s]) for every run: uniform over A(s) with prob. epsilon.
 
-    Greedy ties are broken at random (``rlbook.policy.greedy_action``); ``allowed`` is the
-    (S, A) mask of A(s), or None when all actions are allowed.
+    Greedy ties are broken at random (:func:`rlbook.policy.greedy_action`).
+
+    Parameters
+    ----------
+    Q : ndarray, shape (runs, S, A)
+        The action values of every run.
+    s : ndarray of int, shape (runs,)
+        The state of each run.
+    epsilon : float or ndarray, shape (runs,)
+        The exploration rate (of each run).
+    allowed : ndarray of bool, shape (S, A), or None
+        A(s), or None when every action is allowed everywhere.
+    rng : numpy.random.Generator
+        The randomness of the choice.
+
+    Returns
+    -------
+    ndarray of int, shape (runs,)
+        One action per run.
     """
     q = Table(np.ascontiguousarray(Q)).rows(s)
     return choose_epsilon_greedy(q, None if allowed is None else allowed[s], epsilon, rng)
@@ -210,11 +337,33 @@ class Behaviour:
         self.epsilon, self.allowed, self.rng = epsilon, allowed, rng
 
     def mask(self, s: np.ndarray) -> np.ndarray | None:
-        """A(s) of every run's state ``s`` (n, A), or None when all actions are allowed."""
+        """A(s) of every run's state ``s``, or None when all actions are allowed.
+
+        Parameters
+        ----------
+        s : ndarray of int, shape (n,)
+            The states.
+
+        Returns
+        -------
+        ndarray of bool, shape (n, A), or None
+            The rows of ``allowed`` at ``s``.
+        """
         return None if self.allowed is None else self.allowed[s]
 
     def rate(self, episode: np.ndarray) -> np.ndarray | float:
-        """epsilon at each run's ``episode``."""
+        """The exploration rate epsilon at each run's ``episode`` (see :func:`epsilon_at`).
+
+        Parameters
+        ----------
+        episode : ndarray of int, shape (n,)
+            The index of each run's current episode.
+
+        Returns
+        -------
+        float or ndarray, shape (n,)
+            The rate (of each run).
+        """
         return epsilon_at(self.epsilon, episode)
 
     def __call__(self, q: np.ndarray, s: np.ndarray, episode: np.ndarray) -> np.ndarray:
@@ -223,7 +372,20 @@ class Behaviour:
 
 
 def max_value(q: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
-    """max_a q[i, a] over the allowed actions of each row (``mask`` None: all of them)."""
+    """max_a q[i, a] over the allowed actions of each row, e.g. max_a Q(S', a) of every run.
+
+    Parameters
+    ----------
+    q : ndarray, shape (n, A)
+        Action values, one row per run.
+    mask : ndarray of bool, shape (n, A), or None
+        The allowed actions of each row; None when all of them are.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The largest allowed value of each row.
+    """
     if mask is not None:
         q = np.where(mask, q, -np.inf)
     return _policy.row_max(q)[:, 0]
@@ -251,49 +413,155 @@ class Table:
         self._pick0 = np.arange(runs) * self.n_actions
 
     def index(self, s: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """The flat row of state ``s`` of every run (or of ``runs``)."""
+        """The flat row of state ``s`` of every run (or of ``runs``).
+
+        Parameters
+        ----------
+        s : ndarray of int, shape (n,)
+            One state per run (per entry of ``runs``).
+        runs : ndarray of int, shape (n,), optional
+            The runs; every run, in order, by default.
+
+        Returns
+        -------
+        ndarray of int, shape (n,)
+            ``run * S + s``, the row of ``values.reshape(-1, A)``.
+        """
         return (self.row0 if runs is None else runs * self.n_states) + s
 
     def rows(self, s: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """``values[run, s[run]]`` for every run, or ``values[runs[i], s[i]]``: shape (n, A)."""
+        """``values[run, s[run]]`` for every run, or ``values[runs[i], s[i]]``.
+
+        Parameters
+        ----------
+        s : ndarray of int, shape (n,)
+            One state per run (per entry of ``runs``).
+        runs : ndarray of int, shape (n,), optional
+            The runs; every run, in order, by default.
+
+        Returns
+        -------
+        ndarray, shape (n, A)
+            The rows, e.g. Q(S, .) of every run (a copy).
+        """
         return self.values.reshape(-1, self.n_actions).take(self.index(s, runs), axis=0)
 
     def get(self, s: np.ndarray, a: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """``values[run, s, a]`` for every run (or for ``runs``): shape (n,)."""
+        """``values[run, s, a]`` for every run (or for ``runs``).
+
+        Parameters
+        ----------
+        s, a : ndarray of int, shape (n,)
+            One state and action per run (per entry of ``runs``).
+        runs : ndarray of int, shape (n,), optional
+            The runs; every run, in order, by default.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The entries, e.g. Q(S, A) of every run.
+        """
         return self.values.reshape(-1).take(self.index(s, runs) * self.n_actions + a)
 
     def add(
         self, s: np.ndarray, a: np.ndarray, x: np.ndarray, runs: np.ndarray | None = None
     ) -> None:
-        """``values[run, s, a] += x`` for every run (or for ``runs``, each at most once)."""
+        """``values[run, s, a] += x`` for every run (or for ``runs``, each at most once).
+
+        Parameters
+        ----------
+        s, a : ndarray of int, shape (n,)
+            One state and action per run (per entry of ``runs``).
+        x : ndarray, shape (n,)
+            What to add, e.g. alpha delta.
+        runs : ndarray of int, shape (n,), optional
+            The runs, none twice; every run, in order, by default.
+        """
         self.values.reshape(-1)[self.index(s, runs) * self.n_actions + a] += x
 
     def add_rows(self, s: np.ndarray, x: np.ndarray, runs: np.ndarray | None = None) -> None:
-        """``values[run, s] += x[run]`` for every run (or for ``runs``), ``x`` of shape (n, A)."""
+        """``values[run, s] += x[run]`` for every run (or for ``runs``).
+
+        Parameters
+        ----------
+        s : ndarray of int, shape (n,)
+            One state per run (per entry of ``runs``).
+        x : ndarray, shape (n, A)
+            What to add to each row.
+        runs : ndarray of int, shape (n,), optional
+            The runs, none twice; every run, in order, by default.
+        """
         self.values.reshape(-1, self.n_actions)[self.index(s, runs)] += x
 
     def pick_index(self, a: np.ndarray) -> np.ndarray:
-        """The flat index of ``q[run, a[run]]`` in rows ``q`` (runs, A) from :meth:`rows`."""
+        """The flat index of ``q[run, a[run]]`` in rows ``q`` (runs, A) from :meth:`rows`.
+
+        Parameters
+        ----------
+        a : ndarray of int, shape (runs,)
+            One action per run.
+
+        Returns
+        -------
+        ndarray of int, shape (runs,)
+            ``run * A + a``, an index into ``q.reshape(-1)``.
+        """
         return self._pick0 + a
 
     def pick(self, q: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """``q[run, a[run]]`` of rows ``q`` (runs, A) as returned by :meth:`rows`."""
+        """``q[run, a[run]]`` of rows ``q`` as returned by :meth:`rows`.
+
+        Parameters
+        ----------
+        q : ndarray, shape (runs, A)
+            One row per run, e.g. Q(S, .).
+        a : ndarray of int, shape (runs,)
+            One action per run.
+
+        Returns
+        -------
+        ndarray, shape (runs,)
+            The picked entries, e.g. Q(S, A).
+        """
         return q.reshape(-1)[self._pick0 + a]
 
     def table(self) -> np.ndarray:
-        """The tables, shape (runs, S, A)."""
+        """The tables themselves.
+
+        Returns
+        -------
+        ndarray, shape (runs, S, A)
+            ``values`` (not a copy).
+        """
         return self.values
 
 
 def next_actions(Q: Table, behave: Behaviour, loop: Episodes, step: Transition) -> tuple:
     """A' ~ behaviour(Q(S', .)) for every run, with Q(S', A') and the A' it was taken at.
 
-    Returns ``(a_next, q_next, a_boot, q)``. A run that goes on acts from S' = ``sim.s`` with
-    A' = ``a_next``. A run whose episode was truncated also bootstraps from its last state: it
-    draws an action there (``a_boot``, which is ``a_next`` for the other runs) for Q(S', A'),
-    and acts from its new start state with ``a_next``. For a terminated episode ``q_next`` is
-    a value of the new start state, which the target masks out. ``q`` holds Q(sim.s, .), the
-    values ``a_next`` was drawn from (for :func:`first_actions`).
+    A run that goes on acts from S' = ``loop.s`` with A' = ``a_next``. A run whose episode
+    was truncated also bootstraps from its last state: it draws an action there (``a_boot``,
+    which is ``a_next`` for the other runs) for Q(S', A'), and acts from its new start state
+    with ``a_next``. For a terminated episode ``q_next`` is a value of the new start state,
+    which the target masks out.
+
+    Parameters
+    ----------
+    Q : Table
+        The action values of every run.
+    behave : Behaviour
+        The epsilon-greedy behaviour that draws A'.
+    loop : Episodes
+        The loop, after the step: ``loop.s`` is the state each run acts from next.
+    step : Transition
+        The step just taken.
+
+    Returns
+    -------
+    tuple of ndarray, each of shape (runs,) but ``q``
+        ``(a_next, q_next, a_boot, q)``: A', Q(S', A') for the target, the actions that
+        value was taken at, and ``q`` (runs, A) = Q(loop.s, .), the values ``a_next`` was drawn
+        from (for :func:`first_actions`).
     """
     q = Q.rows(loop.s)
     a_next = behave(q, loop.s, loop.episode)
@@ -320,9 +588,30 @@ def first_actions(
 
     "Initialize S; choose A from S using the policy derived from Q": the first action of an
     episode sees every update of the episode before it. ``a`` was drawn from ``q_before``
-    (the values of ``sim.s`` before this step's updates); a run whose start-state values the
+    (the values of ``loop.s`` before this step's updates); a run whose start-state values the
     updates left as they were keeps its action, a draw from the same policy, and the others
     draw again.
+
+    Parameters
+    ----------
+    a : ndarray of int, shape (runs,)
+        The actions drawn before the updates (``a_next`` of :func:`next_actions`); changed
+        in place.
+    Q : Table
+        The action values, after this step's updates.
+    behave : Behaviour
+        The behaviour that draws the actions again.
+    loop : Episodes
+        The loop, after the step.
+    step : Transition
+        The step just taken; its ``done`` says which runs start an episode.
+    q_before : ndarray, shape (runs, A)
+        Q(loop.s, .) before the updates, which ``a`` was drawn from.
+
+    Returns
+    -------
+    ndarray of int, shape (runs,)
+        ``a``, with the new draws.
     """
     done = step.done.nonzero()[0]
     if done.size:
@@ -336,13 +625,28 @@ def first_actions(
 
 
 def squeeze(value: Any, setup: Setup) -> Any:
-    """Drop the leading runs axis of an array when the call had ``runs=None``."""
+    """Drop the leading runs axis of an array when the call had ``runs=None``.
+
+    Parameters
+    ----------
+    value : ndarray or any
+        A per-run array (runs, ...); anything else is returned as it is.
+    setup : Setup
+        The call's setup, which says whether to squeeze.
+
+    Returns
+    -------
+    ndarray or any
+        ``value[0]`` when squeezing an array, else ``value``.
+    """
     if setup.squeeze and isinstance(value, np.ndarray) and value.ndim:
         return value[0]
     return value
 
 
-def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: Setup):
+def control_result(
+    method: str, params: dict, Q: np.ndarray, loop: Episodes, s: Setup
+) -> ControlResult:
     """Package a control method's tables and its loop's records.
 
     Parameters
@@ -353,7 +657,7 @@ def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: 
         Its hyperparameters.
     Q : ndarray, shape (runs, S, A)
         The learned action values.
-    sim : Episodes
+    loop : Episodes
         The loop that was played.
     s : Setup
         The call's setup.
@@ -361,6 +665,8 @@ def control_result(method: str, params: dict, Q: np.ndarray, loop: Episodes, s: 
     Returns
     -------
     ControlResult
+        Q and the loop's returns, lengths and truncations (without the runs axis when the
+        call had ``runs=None``).
     """
     return ControlResult(
         method=method,
@@ -389,7 +695,7 @@ def prediction_result(
         The final estimates.
     history : ndarray, shape (runs, episodes + 1, S)
         The estimates after every episode.
-    sim : Episodes
+    loop : Episodes
         The loop that was played.
     s : Setup
         The call's setup.
@@ -397,6 +703,8 @@ def prediction_result(
     Returns
     -------
     PredictionResult
+        V, its history and the loop's returns and lengths (without the runs axis when the
+        call had ``runs=None``).
     """
     return PredictionResult(
         method=method,

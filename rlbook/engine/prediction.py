@@ -132,8 +132,14 @@ class PredictionLoop:
         return _learn.prediction_result(method, params, self.V, self.history, self.sim, self.setup)
 
 
-def quiet() -> Any:
-    """Diverging values become inf and nan as data, without RuntimeWarnings."""
+def quiet() -> np.errstate:
+    """Diverging values become inf and nan as data, without RuntimeWarnings.
+
+    Returns
+    -------
+    numpy.errstate
+        A context manager that ignores overflow and invalid operations.
+    """
     return np.errstate(over="ignore", invalid="ignore")
 
 

@@ -74,7 +74,18 @@ def bump(z: np.ndarray, trace: str, alpha: float, unit: float | np.ndarray = 1.0
 
 
 def check_trace(trace: str) -> str:
-    """One of TRACES, or a ValueError with a "did you mean"."""
+    """One of TRACES, or a ValueError with a "did you mean".
+
+    Parameters
+    ----------
+    trace : str
+        The kind of eligibility trace asked for.
+
+    Returns
+    -------
+    str
+        ``trace``, one of ``TRACES``.
+    """
     if trace not in TRACES:
         raise unknown_name("trace", trace, TRACES)
     return trace
@@ -105,25 +116,63 @@ class TracedTable(Table):
 
     # ---------------------------------------------------------------- reading Q
     def rows(self, s: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """Q[run, s[run]] for every run, or Q[runs[i], s[i]]: shape (n, A)."""
+        """Q[run, s[run]] for every run, or Q[runs[i], s[i]]: B + y P.
+
+        Parameters
+        ----------
+        s : ndarray of int, shape (n,)
+            One state per run (per entry of ``runs``).
+        runs : ndarray of int, shape (n,), optional
+            The runs; every run, in order, by default.
+
+        Returns
+        -------
+        ndarray, shape (n, A)
+            The rows Q(S, .) (a new array).
+        """
         index = self.index(s, runs)
         P = self.P if runs is None else self.P[runs]
         B, y = (T.reshape(-1, self.n_actions).take(index, axis=0) for T in (self.values, self.y))
         return B + y * P[:, None]
 
     def get(self, s: np.ndarray, a: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
-        """Q[run, s, a] for every run (or for ``runs``): shape (n,)."""
+        """Q[run, s, a] for every run (or for ``runs``): B + y P.
+
+        Parameters
+        ----------
+        s, a : ndarray of int, shape (n,)
+            One state and action per run (per entry of ``runs``).
+        runs : ndarray of int, shape (n,), optional
+            The runs; every run, in order, by default.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The entries Q(S, A).
+        """
         pair = self.index(s, runs) * self.n_actions + a
         P = self.P if runs is None else self.P[runs]
         return self.values.reshape(-1).take(pair) + self.y.reshape(-1).take(pair) * P
 
     def table(self) -> np.ndarray:
-        """Q itself, shape (runs, S, A) (a new array)."""
+        """Q itself, B + y P.
+
+        Returns
+        -------
+        ndarray, shape (runs, S, A)
+            The action values of every run (a new array).
+        """
         return self.values + self.y * self.P[:, None, None]
 
     # ---------------------------------------------------------------- the trace operations
     def decay(self, factor: float) -> None:
-        """z <- factor z in every run."""
+        """Decay every trace: z <- factor z in every run (c <- factor c).
+
+        Parameters
+        ----------
+        factor : float
+            The decay, gamma lam.
+        """
         self.c *= factor
         tiny = self.c < MIN_SCALE**2  # 0 at lam = 0: renormalise now, before dividing by c
         if tiny.any():
@@ -131,9 +180,18 @@ class TracedTable(Table):
             self._fold(runs, self.c[runs])
 
     def visit(self, s: np.ndarray, a: np.ndarray, trace: str, alpha: float) -> None:
-        """Bump the trace of the pair (s, a) of every run (``trace`` is one of TRACES).
+        """Bump the trace of the pair (s, a) of every run, Q unchanged (:func:`bump`).
 
         accumulating: z(s, a) + 1;  replacing: 1;  dutch: (1 - alpha) z(s, a) + 1.
+
+        Parameters
+        ----------
+        s, a : ndarray of int, shape (runs,)
+            The pair each run just visited.
+        trace : {"accumulating", "replacing", "dutch"}
+            The kind of trace.
+        alpha : float
+            The step size (the dutch trace uses it).
         """
         pair = self.index(s) * self.n_actions + a
         y = self.y.reshape(-1).take(pair)
@@ -142,13 +200,24 @@ class TracedTable(Table):
         self.y.reshape(-1)[pair] = y_new
 
     def update(self, x: np.ndarray) -> None:
-        """Q <- Q + x z for every pair of every run (``x`` per run, e.g. alpha delta)."""
+        """Update every pair through its trace: Q <- Q + x z in every run (P <- P + x c).
+
+        Parameters
+        ----------
+        x : ndarray, shape (runs,)
+            The step of each run, e.g. alpha delta.
+        """
         self.P += x * self.c
 
     def clear(self, runs: np.ndarray) -> None:
-        """z <- 0 in the runs where the boolean mask ``runs`` is True (Q unchanged).
+        """Set every trace to 0, z <- 0, in the runs where ``runs`` is True (Q unchanged).
 
         The same pass renormalises the runs whose scale c fell below ``MIN_SCALE``.
+
+        Parameters
+        ----------
+        runs : ndarray of bool, shape (runs,)
+            The runs to clear, e.g. those whose episode just ended.
         """
         fold = runs | (self.c < MIN_SCALE)
         if fold.any():
@@ -156,7 +225,13 @@ class TracedTable(Table):
             self._fold(which, np.where(runs[which], 0.0, self.c[which]))
 
     def trace(self) -> np.ndarray:
-        """z itself, shape (runs, S, A) (a new array)."""
+        """The traces z themselves, c y.
+
+        Returns
+        -------
+        ndarray, shape (runs, S, A)
+            The eligibility traces of every run (a new array).
+        """
         return self.y * self.c[:, None, None]
 
     def _fold(self, runs: np.ndarray, scale: np.ndarray) -> None:

@@ -1,5 +1,6 @@
-"""Monte Carlo methods (chapter 5): prediction, exploring starts, on-policy control, and
-off-policy prediction and control by importance sampling.
+"""Monte Carlo methods (chapter 5): prediction, exploring starts, on- and off-policy control.
+
+Off-policy prediction and control learn by importance sampling.
 
 Every method plays ``episodes`` episodes in each of ``runs`` independent runs in lockstep
 (:class:`rlbook.engine.episodes.Episodes`) and learns from an episode once it is complete. Each
@@ -21,6 +22,7 @@ blackjack episodes are Figure 5.1's 500,000 episodes, at the cost of 500 episode
 from __future__ import annotations
 
 from rlbook.mc.methods import (
+    HISTORY_LIMIT,
     exploring_starts,
     off_policy_control,
     off_policy_prediction,

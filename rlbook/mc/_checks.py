@@ -1,9 +1,12 @@
-"""Argument checks of the Monte Carlo methods (:mod:`rlbook.mc`), worded in one place, and the
-behaviour policies of off-policy control."""
+"""The Monte Carlo methods' argument checks, worded in one place, and off-policy behaviours.
+
+:mod:`rlbook.mc` checks its keywords here; :func:`behaviour_policy` is the behaviour b of
+off-policy control.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from typing import Any
 
 import numpy as np
@@ -11,6 +14,10 @@ import numpy as np
 from rlbook import policy as _policy
 from rlbook._validation import check_step_size
 from rlbook.engine import learn as _learn
+from rlbook.engine.episodes import Episodes
+
+#: A behaviour of off-policy control: ``choose(Q, loop) -> (A, b(A | S))`` for every run.
+Behave = Callable[[np.ndarray, Episodes], tuple[np.ndarray, np.ndarray]]
 
 #: ``history=None`` records every state's estimate only while the record stays this small
 #: (runs x (episodes + 1) x S numbers, 80 MB).
@@ -126,8 +133,8 @@ def target_actions(
 
 def behaviour_policy(
     env: Any, behavior: Any, epsilon: Any, allowed: np.ndarray | None, rng: np.random.Generator
-) -> Any:
-    """``choose(Q, sim) -> (actions, b(actions | states))`` for off-policy control."""
+) -> Behave:
+    """``choose(Q, loop) -> (actions, b(actions | states))`` for off-policy control."""
     mask = np.ones((env.n_states, env.n_actions), bool) if allowed is None else allowed
     if epsilon is not None:
         if behavior is not None:
@@ -143,7 +150,7 @@ def behaviour_policy(
             )
         n_allowed = mask.sum(axis=1)
 
-        def soft_greedy(Q, loop):
+        def soft_greedy(Q: np.ndarray, loop: Episodes) -> tuple[np.ndarray, np.ndarray]:
             eps = _learn.epsilon_at(epsilon, loop.episode)
             pi = target_actions(Q, loop.run, loop.s, allowed)
             explore = rng.random(loop.s.shape) < eps
@@ -159,7 +166,7 @@ def behaviour_policy(
     )
     check_soft(env, b, mask)
 
-    def fixed(Q, loop):
+    def fixed(Q: np.ndarray, loop: Episodes) -> tuple[np.ndarray, np.ndarray]:
         a = _learn.policy_actions(b, loop.s, rng)
         return a, b[loop.s, a]
 

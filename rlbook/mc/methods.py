@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from typing import Any
 
 import numpy as np
@@ -11,6 +11,7 @@ import numpy as np
 from rlbook import policy as _policy
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
+from rlbook.engine.episodes import Episodes
 from rlbook.engine.learn import Epsilon
 from rlbook.mc._buffers import EpisodeBuffer, Finished, History, first_visits
 from rlbook.mc._checks import (
@@ -43,7 +44,7 @@ def _result(
     V: np.ndarray,
     weights: np.ndarray,
     record: History,
-    loop: Any,
+    loop: Episodes,
     setup: _learn.Setup,
 ) -> MCPredictionResult:
     base = _learn.prediction_result(method, params, V, record.array, loop, setup)
@@ -372,8 +373,12 @@ def off_policy_prediction(
 
 
 # ---------------------------------------------------------------------- control
-def _first_visit_control(setup: _learn.Setup, Q: np.ndarray, choose: Any) -> Any:
-    """Play with ``choose(sim) -> actions``; after each episode, for t = T-1, ..., 0:
+def _first_visit_control(
+    setup: _learn.Setup, Q: np.ndarray, choose: Callable[[Episodes], np.ndarray]
+) -> Episodes:
+    """First-visit MC control: play with ``choose(loop) -> A``, learn Q from the returns.
+
+    After each episode, for t = T-1, ..., 0:
 
         G <- gamma G + R_{t+1}
         at the first visit of (S_t, A_t):  N(S_t, A_t) <- N(S_t, A_t) + 1
@@ -469,7 +474,8 @@ def exploring_starts(
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
 
-    def choose(loop):  # A_0 uniform over A(S_0) (epsilon 1 at t = 0), then greedy (epsilon 0)
+    def choose(loop: Episodes) -> np.ndarray:
+        # A_0 uniform over A(S_0) (epsilon 1 at t = 0), then greedy (epsilon 0)
         return _learn.epsilon_greedy_actions(Q, loop.s, (loop.t == 0) * 1.0, allowed, rng)
 
     loop = _first_visit_control(setup, Q, choose)
@@ -546,7 +552,7 @@ def on_policy_control(
     Q = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     allowed = _learn.action_mask(env)
 
-    def choose(loop):
+    def choose(loop: Episodes) -> np.ndarray:
         eps = _learn.epsilon_at(epsilon, loop.episode)
         return _learn.epsilon_greedy_actions(Q, loop.s, eps, allowed, rng)
 
@@ -649,11 +655,6 @@ def off_policy_control(
         if step.done.any():
             ep = buffer.take(step)
             _greedy_target_returns(Q, C, ep, ep.extra["b"], setup.gamma, allowed)
-    params = {
-        "behavior": "epsilon-greedy"
-        if epsilon is not None
-        else ("uniform" if behavior is None else "given"),
-        "epsilon": epsilon,
-        "gamma": setup.gamma,
-    }
+    kind = "epsilon-greedy" if epsilon is not None else "uniform" if behavior is None else "given"
+    params = {"behavior": kind, "epsilon": epsilon, "gamma": setup.gamma}
     return _learn.control_result("off_policy_control", params, Q, loop, setup)

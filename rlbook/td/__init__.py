@@ -38,11 +38,11 @@ from rlbook.td.prediction import (
 )
 
 __all__ = [
-    "ActorCriticResult",
     "BATCH_METHODS",
+    "TRACES",
+    "ActorCriticResult",
     "BatchPredictionResult",
     "DoubleQResult",
-    "TRACES",
     "actor_critic",
     "batch_prediction",
     "double_q_learning",
