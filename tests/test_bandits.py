@@ -78,8 +78,10 @@ def test_binary_rewards_are_bernoulli_p():
 
 def test_optimal_actions_are_every_maximiser():
     q = np.array([[1.0, 3.0, 3.0], [0.0, -1.0, -2.0]])
-    assert bd.testbed(k=3).optimal_actions(q).tolist() == [[False, True, True],
-                                                           [True, False, False]]  # fmt: skip
+    assert bd.testbed(k=3).optimal_actions(q).tolist() == [
+        [False, True, True],
+        [True, False, False],
+    ]
 
 
 def test_named_problems():
@@ -135,8 +137,7 @@ def test_sample_averages_converge_to_q_star_for_arms_pulled_often():
 
 @pytest.mark.parametrize("initial", [0.0, 5.0])
 def test_incremental_sample_average_is_the_plain_average_of_each_arm(initial):
-    result = bd.epsilon_greedy(bd.testbed(), steps=300, epsilon=0.3, initial=initial,
-                               runs=6, rng=6)  # fmt: skip
+    result = bd.epsilon_greedy(bd.testbed(), steps=300, epsilon=0.3, initial=initial, runs=6, rng=6)
     for run in range(6):
         for a in range(10):
             rewards = result.rewards[run, result.actions[run] == a]
@@ -146,8 +147,9 @@ def test_incremental_sample_average_is_the_plain_average_of_each_arm(initial):
 
 def test_constant_alpha_is_the_exponential_recency_weighted_average():
     alpha, Q1 = 0.1, 2.0
-    result = bd.epsilon_greedy(bd.testbed(), steps=400, epsilon=0.5, alpha=alpha, initial=Q1,
-                               runs=4, rng=7)  # fmt: skip
+    result = bd.epsilon_greedy(
+        bd.testbed(), steps=400, epsilon=0.5, alpha=alpha, initial=Q1, runs=4, rng=7
+    )
     for run in range(4):
         for a in range(10):
             R = result.rewards[run, result.actions[run] == a]
@@ -161,8 +163,9 @@ def test_optimal_says_whether_the_action_maximised_q_star():
     result = bd.ucb(bd.testbed(), steps=200, c=1.0, runs=50, rng=8)
     taken = np.take_along_axis(result.q_star, result.actions, axis=1)
     np.testing.assert_array_equal(result.optimal, taken == result.q_star.max(axis=1)[:, None])
-    drifting = bd.epsilon_greedy(bd.make("testbed-nonstationary"), steps=5, epsilon=0.1, runs=50,
-                                 rng=8)  # fmt: skip
+    drifting = bd.epsilon_greedy(
+        bd.make("testbed-nonstationary"), steps=5, epsilon=0.1, runs=50, rng=8
+    )
     assert drifting.optimal[:, 0].all()  # q* all equal at t = 1: any action is optimal
 
 
@@ -170,8 +173,9 @@ def test_ucb_tries_every_action_once_first():
     result = bd.ucb(bd.testbed(), steps=30, c=2.0, runs=200, rng=9)
     first = np.sort(result.actions[:, :10], axis=1)
     assert np.all(first == np.arange(10))
-    assert np.all(np.sort(bd.ucb(bd.testbed(), steps=10, c=0.0, runs=20, rng=9).actions) ==
-                  np.arange(10))  # fmt: skip
+    assert np.all(
+        np.sort(bd.ucb(bd.testbed(), steps=10, c=0.0, runs=20, rng=9).actions) == np.arange(10)
+    )
 
 
 def test_ties_are_broken_at_random():
@@ -185,8 +189,9 @@ def test_ties_are_broken_at_random():
         counts = np.bincount(result.actions[:, 0], minlength=k)
         assert stats.chisquare(counts).pvalue > 0.001, (result.method, counts)
     # greedy with Q = 5 everywhere: the first k plays go through the actions in random orders
-    optimistic = bd.epsilon_greedy(bd.testbed(), steps=10, epsilon=0.0, initial=5.0, runs=2000,
-                                   rng=13)  # fmt: skip
+    optimistic = bd.epsilon_greedy(
+        bd.testbed(), steps=10, epsilon=0.0, initial=5.0, runs=2000, rng=13
+    )
     first = np.bincount(optimistic.actions[:, 0], minlength=10)
     assert stats.chisquare(first).pvalue > 0.001
 
@@ -197,8 +202,10 @@ def test_softmax_temperature():
     assert stats.chisquare(counts).pvalue > 0.001  # tau -> inf: uniform
     assert late(hot.optimal_fraction) < 0.2
     # an intermediate temperature beats both a near-greedy and a near-uniform one
-    reward = {tau: late(bd.softmax(bd.testbed(), steps=1000, tau=tau, runs=RUNS,
-                                   rng=15).average_reward) for tau in (0.01, 0.2, 1.0)}  # fmt: skip
+    reward = {
+        tau: late(bd.softmax(bd.testbed(), steps=1000, tau=tau, runs=RUNS, rng=15).average_reward)
+        for tau in (0.01, 0.2, 1.0)
+    }
     assert reward[0.2] > max(reward[0.01], reward[1.0]) + 0.15
 
 
@@ -231,8 +238,9 @@ def test_learning_automaton_updates():
     expected = np.full((3, 3), 0.3 / 2 + 0.7 / 3)  # pi_j <- beta / (k - 1) + (1 - beta) pi_j
     expected[np.arange(3), loss.actions[:, 0]] = 0.7 / 3  # pi_A <- (1 - beta) pi_A
     np.testing.assert_allclose(loss.estimates, expected)
-    long = bd.learning_automaton(bd.make("binary", p=(0.3, 0.6, 0.9)), steps=500, alpha=0.1,
-                                 beta=0.05, runs=50, rng=19)  # fmt: skip
+    long = bd.learning_automaton(
+        bd.make("binary", p=(0.3, 0.6, 0.9)), steps=500, alpha=0.1, beta=0.05, runs=50, rng=19
+    )
     np.testing.assert_allclose(long.estimates.sum(axis=1), 1.0)
     assert long.estimates.min() >= 0
 
@@ -254,10 +262,12 @@ def test_figure_2_2_exploring_beats_greedy():
 
 
 def test_figure_2_3_optimistic_greedy_beats_realistic_epsilon_greedy_late():
-    optimistic = bd.epsilon_greedy(bd.testbed(), steps=1000, epsilon=0.0, alpha=0.1,
-                                   initial=5.0, runs=RUNS, rng=23)  # fmt: skip
-    realistic = bd.epsilon_greedy(bd.testbed(), steps=1000, epsilon=0.1, alpha=0.1,
-                                  runs=RUNS, rng=24)  # fmt: skip
+    optimistic = bd.epsilon_greedy(
+        bd.testbed(), steps=1000, epsilon=0.0, alpha=0.1, initial=5.0, runs=RUNS, rng=23
+    )
+    realistic = bd.epsilon_greedy(
+        bd.testbed(), steps=1000, epsilon=0.1, alpha=0.1, runs=RUNS, rng=24
+    )
     assert late(optimistic.optimal_fraction) > late(realistic.optimal_fraction) + 0.05
     assert optimistic.optimal_fraction[:5].mean() < 0.2  # it explores every action first
 
@@ -274,8 +284,7 @@ def test_figure_2_4_ucb_beats_epsilon_greedy_after_the_first_steps():
 def test_figure_2_5_the_baseline_matters_on_the_mean_4_testbed():
     problem = bd.testbed(mean=4.0)
     with_baseline = bd.gradient_bandit(problem, steps=1000, alpha=0.1, runs=RUNS, rng=27)
-    without = bd.gradient_bandit(problem, steps=1000, alpha=0.1, baseline=False, runs=RUNS,
-                                 rng=28)  # fmt: skip
+    without = bd.gradient_bandit(problem, steps=1000, alpha=0.1, baseline=False, runs=RUNS, rng=28)
     assert late(with_baseline.optimal_fraction) > late(without.optimal_fraction) + 0.2
     assert late(with_baseline.optimal_fraction) > 0.7
 

@@ -39,9 +39,13 @@ def grid_mdp(n, step, off_grid, jumps=(), terminal=(), gamma=1.0):
     term[list(terminal)] = True
     labels = [(r, c) for r in range(n) for c in range(n)]
     return rl.FiniteMDP.from_arrays(
-        P, R, gamma=gamma, terminal=term, state_labels=labels,
+        P,
+        R,
+        gamma=gamma,
+        terminal=term,
+        state_labels=labels,
         action_labels=("up", "right", "down", "left"),
-    )  # fmt: skip
+    )
 
 
 @pytest.fixture(scope="module")
@@ -78,21 +82,53 @@ def uniform(mdp):
     return rl.policy.uniform(mdp)
 
 
+# The book's grids, one row per line (the trailing commas keep ruff from joining them).
 FIG_4_1 = {
-    1: [[0, -1, -1, -1], [-1, -1, -1, -1], [-1, -1, -1, -1], [-1, -1, -1, 0]],
-    2: [[0, -1.7, -2, -2], [-1.7, -2, -2, -2], [-2, -2, -2, -1.7], [-2, -2, -1.7, 0]],
-    3: [[0, -2.4, -2.9, -3], [-2.4, -2.9, -3, -2.9], [-2.9, -3, -2.9, -2.4],
-        [-3, -2.9, -2.4, 0]],
-    10: [[0, -6.1, -8.4, -9], [-6.1, -7.7, -8.4, -8.4], [-8.4, -8.4, -7.7, -6.1],
-         [-9, -8.4, -6.1, 0]],
-}  # fmt: skip
-FIG_4_1_LIMIT = [[0, -14, -20, -22], [-14, -18, -20, -20], [-20, -20, -18, -14],
-                 [-22, -20, -14, 0]]  # fmt: skip
-FIG_3_2 = [[3.3, 8.8, 4.4, 5.3, 1.5], [1.5, 3.0, 2.3, 1.9, 0.5], [0.1, 0.7, 0.7, 0.4, -0.4],
-           [-1.0, -0.4, -0.4, -0.6, -1.2], [-1.9, -1.3, -1.2, -1.4, -2.0]]  # fmt: skip
-FIG_3_5 = [[22.0, 24.4, 22.0, 19.4, 17.5], [19.8, 22.0, 19.8, 17.8, 16.0],
-           [17.8, 19.8, 17.8, 16.0, 14.4], [16.0, 17.8, 16.0, 14.4, 13.0],
-           [14.4, 16.0, 14.4, 13.0, 11.7]]  # fmt: skip
+    1: [
+        [0, -1, -1, -1],
+        [-1, -1, -1, -1],
+        [-1, -1, -1, -1],
+        [-1, -1, -1, 0],
+    ],
+    2: [
+        [0, -1.7, -2, -2],
+        [-1.7, -2, -2, -2],
+        [-2, -2, -2, -1.7],
+        [-2, -2, -1.7, 0],
+    ],
+    3: [
+        [0, -2.4, -2.9, -3],
+        [-2.4, -2.9, -3, -2.9],
+        [-2.9, -3, -2.9, -2.4],
+        [-3, -2.9, -2.4, 0],
+    ],
+    10: [
+        [0, -6.1, -8.4, -9],
+        [-6.1, -7.7, -8.4, -8.4],
+        [-8.4, -8.4, -7.7, -6.1],
+        [-9, -8.4, -6.1, 0],
+    ],
+}
+FIG_4_1_LIMIT = [
+    [0, -14, -20, -22],
+    [-14, -18, -20, -20],
+    [-20, -20, -18, -14],
+    [-22, -20, -14, 0],
+]
+FIG_3_2 = [
+    [3.3, 8.8, 4.4, 5.3, 1.5],
+    [1.5, 3.0, 2.3, 1.9, 0.5],
+    [0.1, 0.7, 0.7, 0.4, -0.4],
+    [-1.0, -0.4, -0.4, -0.6, -1.2],
+    [-1.9, -1.3, -1.2, -1.4, -2.0],
+]
+FIG_3_5 = [
+    [22.0, 24.4, 22.0, 19.4, 17.5],
+    [19.8, 22.0, 19.8, 17.8, 16.0],
+    [17.8, 19.8, 17.8, 16.0, 14.4],
+    [16.0, 17.8, 16.0, 14.4, 13.0],
+    [14.4, 16.0, 14.4, 13.0, 11.7],
+]
 
 
 # ---------------------------------------------------------------------- the book's numbers
@@ -227,13 +263,16 @@ def test_disallowed_actions_are_never_backed_up():
     P = np.zeros((2, 2, 2))
     P[0, 0, 1] = P[1, :, 1] = 1.0
     allowed = np.array([[True, False], [True, True]])
-    mdp = rl.FiniteMDP.from_arrays(P, np.array([[-1.0, 0], [0, 0]]), gamma=1.0,
-                                   terminal=[False, True], allowed=allowed)  # fmt: skip
+    mdp = rl.FiniteMDP.from_arrays(
+        P, np.array([[-1.0, 0], [0, 0]]), gamma=1.0, terminal=[False, True], allowed=allowed
+    )
     results = [
-        dp.value_iteration(mdp), dp.value_iteration(mdp, in_place=True),
-        dp.async_value_iteration(mdp, rng=0), dp.policy_iteration(mdp),
+        dp.value_iteration(mdp),
+        dp.value_iteration(mdp, in_place=True),
+        dp.async_value_iteration(mdp, rng=0),
+        dp.policy_iteration(mdp),
         dp.policy_evaluation(mdp, [[1.0, 0.0], [0.5, 0.5]]),
-    ]  # fmt: skip
+    ]
     for result in results:
         assert result.V.tolist() == [-1.0, 0.0]
         assert result.Q[0, 1] == -np.inf
@@ -271,10 +310,15 @@ def test_gamma_one_policy_that_never_ends_raises(grid4):
 def test_gamma_one_value_iteration_with_a_trap_raises():
     P = np.zeros((3, 1, 3))
     P[0, 0, 1] = P[1, 0, 1] = P[2, 0, 2] = 1.0  # 0 -> 1 -> 1 -> ..., 2 terminal
-    mdp = rl.FiniteMDP.from_arrays(P, np.ones((3, 1)), gamma=1.0, terminal=[False, False, True],
-                                   state_labels=["start", "trap", "goal"])  # fmt: skip
+    mdp = rl.FiniteMDP.from_arrays(
+        P,
+        np.ones((3, 1)),
+        gamma=1.0,
+        terminal=[False, False, True],
+        state_labels=["start", "trap", "goal"],
+    )
     for solve in (dp.value_iteration, dp.async_value_iteration):
-        with pytest.raises(ValueError, match="state 'start'.*any allowed action.*gamma < 1"):
+        with pytest.raises(ValueError, match=r"state 'start'.*any allowed action.*gamma < 1"):
             solve(mdp)
     result = dp.value_iteration(mdp, gamma=0.5, tol=1e-12)
     np.testing.assert_allclose(result.V, [2.0, 2.0, 0.0])
@@ -345,7 +389,7 @@ def test_bad_input_is_rejected(grid4):
         dp.policy_iteration(grid4, max_iterations=0)
     with pytest.raises(ValueError, match=r"V0 must have shape \(S,\) = \(16,\)"):
         dp.value_iteration(grid4, V0=np.zeros(15))
-    with pytest.raises(ValueError, match="V0.*nan"):
+    with pytest.raises(ValueError, match=r"V0.*nan"):
         dp.value_iteration(grid4, V0=np.full(16, np.nan))
     with pytest.raises(ValueError, match="did you mean 'exact'"):
         dp.policy_iteration(grid4, evaluation="exakt")
@@ -369,9 +413,14 @@ def test_large_sparse_mdp_never_builds_the_dense_view():
     next_state = np.sort(rng.integers(0, S, (S * A, K)), axis=1).ravel()
     reward = np.sort(rng.standard_normal((S * A, K)), axis=1).ravel()
     mdp = rl.FiniteMDP.from_outcomes(
-        S, A, np.arange(0, n + 1, K), next_state, (p / p.sum(1, keepdims=True)).ravel(), reward,
+        S,
+        A,
+        np.arange(0, n + 1, K),
+        next_state,
+        (p / p.sum(1, keepdims=True)).ravel(),
+        reward,
         gamma=0.5,
-    )  # fmt: skip
+    )
     result = dp.value_iteration(mdp, tol=1e-9)
     assert "P" not in mdp.__dict__
     assert result.converged and result.history == () and result.V.shape == (S,)

@@ -163,11 +163,19 @@ def test_to_gymnasium_round_trip(case):
 def small_mdp() -> FiniteMDP:
     """Two actions, one of them outside A(0), Gaussian reward noise, and labels."""
     return FiniteMDP.from_outcomes(
-        3, 2, [0, 2, 2, 3, 4, 5, 6], [1, 2, 2, 2, 2, 2], [0.25, 0.75, 1.0, 1.0, 1.0, 1.0],
-        [1.0, -1.0, 5.0, 6.0, 0.0, 0.0], gamma=0.5, terminal=[False, False, True],
-        reward_std=[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], state_labels=["a", "b", "end"],
-        action_labels=["go", "jump"], name="small",
-    )  # fmt: skip
+        3,
+        2,
+        [0, 2, 2, 3, 4, 5, 6],
+        [1, 2, 2, 2, 2, 2],
+        [0.25, 0.75, 1.0, 1.0, 1.0, 1.0],
+        [1.0, -1.0, 5.0, 6.0, 0.0, 0.0],
+        gamma=0.5,
+        terminal=[False, False, True],
+        reward_std=[0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        state_labels=["a", "b", "end"],
+        action_labels=["go", "jump"],
+        name="small",
+    )
 
 
 def test_round_trip_keeps_allowed_and_reward_noise():

@@ -62,11 +62,13 @@ def small_outcomes(**kw) -> FiniteMDP:
 
 def small_table() -> dict:
     return {
-        0: {0: [(0.5, 0, 1.0, False), (0.25, 1, 2.0, False), (0.25, 2, 3.0, True)],
-            1: [(1.0, 1, -1.0, False)]},
+        0: {
+            0: [(0.5, 0, 1.0, False), (0.25, 1, 2.0, False), (0.25, 2, 3.0, True)],
+            1: [(1.0, 1, -1.0, False)],
+        },
         1: {0: [(0.75, 0, 0.5, False), (0.25, 2, 10.0, True)], 1: [(1.0, 2, 4.0, True)]},
         2: {0: [(1.0, 2, 0.0, True)], 1: [(1.0, 2, 0.0, True)]},
-    }  # fmt: skip
+    }
 
 
 def binomial_ok(count, n, p, sigmas=5.0) -> bool:
@@ -124,9 +126,15 @@ def test_outcomes_are_sorted_merged_and_zero_free():
     # Pair (0, 0) given twice to s'=1 with reward 2 (merged), once to s'=1 with reward -1
     # (kept apart: another reward), once to s'=0, and with a zero-probability outcome.
     mdp = FiniteMDP.from_outcomes(
-        2, 1, [0, 5, 6], [1, 0, 1, 1, 0, 1], [0.25, 0.25, 0.0, 0.25, 0.25, 1.0],
-        [2.0, 5.0, 9.0, -1.0, 5.0, 0.0], gamma=1.0, terminal=[False, True],
-    )  # fmt: skip
+        2,
+        1,
+        [0, 5, 6],
+        [1, 0, 1, 1, 0, 1],
+        [0.25, 0.25, 0.0, 0.25, 0.25, 1.0],
+        [2.0, 5.0, 9.0, -1.0, 5.0, 0.0],
+        gamma=1.0,
+        terminal=[False, True],
+    )
     assert mdp.indptr.tolist() == [0, 3, 4]
     assert mdp.next_state.tolist() == [0, 1, 1, 1]
     assert mdp.reward.tolist() == [5.0, -1.0, 2.0, 0.0]
@@ -248,9 +256,15 @@ def test_non_terminal_state_without_actions_is_rejected():
 def outcomes(**change):
     """Arguments of from_outcomes for a 2-state, 2-action MDP, with some of them changed."""
     args = dict(
-        n_states=2, n_actions=2, indptr=[0, 2, 3, 3, 3], next_state=[0, 1, 1],
-        prob=[0.5, 0.5, 1.0], reward=[1.0, 0.0, 2.0], gamma=0.9, terminal=[False, True],
-    )  # fmt: skip
+        n_states=2,
+        n_actions=2,
+        indptr=[0, 2, 3, 3, 3],
+        next_state=[0, 1, 1],
+        prob=[0.5, 0.5, 1.0],
+        reward=[1.0, 0.0, 2.0],
+        gamma=0.9,
+        terminal=[False, True],
+    )
     args.update(change)
     return args
 
@@ -308,9 +322,10 @@ def test_from_outcomes_rejects(change, message):
 def test_labels_name_the_state_and_action_at_fault():
     with pytest.raises(ValueError, match=r"state 'top', action 'right': probabilities sum to 0\.9"):
         FiniteMDP.from_outcomes(
-            **outcomes(prob=[0.5, 0.5, 0.9], state_labels=["top", "end"],
-                       action_labels=["left", "right"])
-        )  # fmt: skip
+            **outcomes(
+                prob=[0.5, 0.5, 0.9], state_labels=["top", "end"], action_labels=["left", "right"]
+            )
+        )
 
 
 @pytest.mark.parametrize("gamma", ["0.9", None, True, [0.9]])
@@ -353,8 +368,9 @@ def test_from_arrays_rejects_bad_numbers():
     with pytest.raises(ValueError, match=r"state 0, action '1': reward is nan, not finite"):
         FiniteMDP.from_arrays(P_SMALL, R3, gamma=0.9, terminal=TERMINAL_SMALL)
     with pytest.raises(ValueError, match=r"state 1, action '0': reward is inf"):
-        FiniteMDP.from_arrays(P_SMALL, [[0, 0], [np.inf, 0], [0, 0]], gamma=0.9,
-                              terminal=TERMINAL_SMALL)  # fmt: skip
+        FiniteMDP.from_arrays(
+            P_SMALL, [[0, 0], [np.inf, 0], [0, 0]], gamma=0.9, terminal=TERMINAL_SMALL
+        )
 
 
 @pytest.mark.parametrize(
@@ -365,13 +381,16 @@ def test_from_arrays_rejects_bad_numbers():
         ({0: {0: [(1.0, 1, 0.0, True)]}, 2: {0: []}}, r"the table's states must be 0\.\.1"),
         ({0: {0: [(0.5, 1, 0.0, True)]}, 1: {0: []}}, r"state 0, action '0': probabilities sum"),
         (
-            {0: {0: [(0.5, 1, 0.0, True), (0.5, 2, 0.0, False)]}, 1: {0: []},
-             2: {0: [(1.0, 1, 0.0, False)]}},
+            {
+                0: {0: [(0.5, 1, 0.0, True), (0.5, 2, 0.0, False)]},
+                1: {0: []},
+                2: {0: [(1.0, 1, 0.0, False)]},
+            },
             r"inconsistent table: state 1 is entered with done=True elsewhere but with "
             r"done=False from state 2, action 0",
         ),
     ],
-)  # fmt: skip
+)
 def test_from_transitions_rejects(table, message):
     with pytest.raises(ValueError, match=message):
         FiniteMDP.from_transitions(table, gamma=1.0)
@@ -422,7 +441,7 @@ def test_large_mdp_uses_no_dense_array():
     assert s_next.shape == reward.shape == terminated.shape == (1000,)
     assert np.isin(reward, [1.0, 2.0, 3.0, 4.0, 5.0]).all()
     assert "P" not in mdp.__dict__
-    with pytest.raises(ValueError, match="dense view P would have .* entries.*use P_sparse"):
+    with pytest.raises(ValueError, match=r"dense view P would have .* entries.*use P_sparse"):
         _ = mdp.P
     assert "P" not in mdp.__dict__
 
@@ -464,9 +483,14 @@ def test_step_stays_in_the_row_of_its_pair_at_the_edge_of_one():
     # With 2**19 pairs, pair + u rounds up to pair + 1 when u = 1 - 2**-53.
     S, A = 2**18, 2
     mdp = FiniteMDP.from_outcomes(
-        S, A, np.arange(S * A + 1) * 2, np.tile([0, 1], S * A), np.full(2 * S * A, 0.5),
-        np.tile([0.0, 1.0], S * A), gamma=1.0,
-    )  # fmt: skip
+        S,
+        A,
+        np.arange(S * A + 1) * 2,
+        np.tile([0, 1], S * A),
+        np.full(2 * S * A, 0.5),
+        np.tile([0.0, 1.0], S * A),
+        gamma=1.0,
+    )
     s_next, r, _ = mdp.step(np.array([S - 1, 1000, 0]), 1, _EdgeGenerator(np.random.PCG64(0)))
     assert s_next.tolist() == [1, 1, 1]  # the last outcome of each pair
     assert r.tolist() == [1.0, 1.0, 1.0]
@@ -504,8 +528,14 @@ def test_step_on_a_batch_of_pairs():
 def test_step_rejects_bad_input():
     P = P_SMALL.copy()
     P[0, 1] = 0.0
-    mdp = FiniteMDP.from_arrays(P, R3_SMALL, gamma=1.0, terminal=TERMINAL_SMALL,
-                                state_labels=["a", "b", "end"], action_labels=["L", "R"])
+    mdp = FiniteMDP.from_arrays(
+        P,
+        R3_SMALL,
+        gamma=1.0,
+        terminal=TERMINAL_SMALL,
+        state_labels=["a", "b", "end"],
+        action_labels=["L", "R"],
+    )
     with pytest.raises(ValueError, match="action 'R' is not allowed in state 'a'"):
         mdp.step(np.array([1, 0]), np.array([1, 1]))
     with pytest.raises(ValueError, match=r"state 3 is out of range 0\.\.2"):
@@ -563,9 +593,16 @@ def test_same_seed_same_trajectories():
 def test_reward_noise_has_the_right_mean_and_std():
     # (0, a0): s'=1 with mean reward -0.1 and std 1 (Example 6.7); (0, a1): s'=1, reward 2, no noise
     mdp = FiniteMDP.from_outcomes(
-        2, 2, [0, 1, 2, 3, 4], [1, 1, 1, 1], [1.0, 1.0, 1.0, 1.0], [-0.1, 2.0, 0.0, 0.0],
-        gamma=1.0, terminal=[False, True], reward_std=[1.0, 0.0, 0.0, 0.0],
-    )  # fmt: skip
+        2,
+        2,
+        [0, 1, 2, 3, 4],
+        [1, 1, 1, 1],
+        [1.0, 1.0, 1.0, 1.0],
+        [-0.1, 2.0, 0.0, 0.0],
+        gamma=1.0,
+        terminal=[False, True],
+        reward_std=[1.0, 0.0, 0.0, 0.0],
+    )
     assert mdp.R[0].tolist() == [-0.1, 2.0]  # DP sees the mean
     assert mdp.reward_std is not None
     n = 100_000
@@ -579,9 +616,16 @@ def test_reward_noise_has_the_right_mean_and_std():
     assert (r == 0.0).all()  # terminal self-loops are noise free
     # All-zero reward_std is the same as none.
     quiet = FiniteMDP.from_outcomes(
-        2, 1, [0, 1, 2], [1, 1], [1.0, 1.0], [1.0, 0.0], gamma=1.0, terminal=[False, True],
+        2,
+        1,
+        [0, 1, 2],
+        [1, 1],
+        [1.0, 1.0],
+        [1.0, 0.0],
+        gamma=1.0,
+        terminal=[False, True],
         reward_std=[0.0, 0.0],
-    )  # fmt: skip
+    )
     assert quiet.reward_std is None
 
 
@@ -613,8 +657,9 @@ def test_deterministic_fast_path_matches_the_general_path():
     expected = [0, 1, 0, 2, 1, 3, 2, 4, 3, 5, 5, 5]
     assert fast[0].tolist() == expected
     sources = s.tolist()
-    assert fast[1].tolist() == [float(t) if s0 < 5 else 0.0 for t, s0 in zip(expected, sources,
-                                                                             strict=True)]
+    assert fast[1].tolist() == [
+        float(t) if s0 < 5 else 0.0 for t, s0 in zip(expected, sources, strict=True)
+    ]
     assert fast[2].tolist() == [t == 5 for t in expected]
     assert not small().deterministic
 
@@ -622,8 +667,13 @@ def test_deterministic_fast_path_matches_the_general_path():
 # ---------------------------------------------------------------------------- derived MDPs
 def labelled():
     cells = np.array([[0, 0], [0, 1], [1, 1]])
-    return small(state_labels=[(0, 0), (0, 1), (1, 1)], action_labels=["left", "right"],
-                 grid_shape=(2, 2), grid_cells=cells, name="tiny")  # fmt: skip
+    return small(
+        state_labels=[(0, 0), (0, 1), (1, 1)],
+        action_labels=["left", "right"],
+        grid_shape=(2, 2),
+        grid_cells=cells,
+        name="tiny",
+    )
 
 
 def test_with_gamma():
@@ -653,7 +703,7 @@ def test_with_initial():
         small().with_initial(7)
     with pytest.raises(ValueError, match=r"initial probabilities sum to 0\.5"):
         mdp.with_initial([0.25, 0.25, 0.0])
-    with pytest.raises(ValueError, match="probability of state .* is -0.5"):
+    with pytest.raises(ValueError, match=r"probability of state .* is -0\.5"):
         mdp.with_initial(np.array([1.5, -0.5, 0.0]))
     with pytest.raises(ValueError, match=r"initial must have shape \(3,\)"):
         mdp.with_initial([0.5, 0.5])
@@ -709,7 +759,7 @@ def test_rng_argument():
     np.testing.assert_array_equal(seq, mdp.reset(np.random.SeedSequence(4), size=20))
     with pytest.raises(ValueError, match="a seed must be a non-negative integer, got -1"):
         mdp.reset(-1)
-    with pytest.raises(TypeError, match="rng: expected None, an int seed or a numpy.random"):
+    with pytest.raises(TypeError, match=r"rng: expected None, an int seed or a numpy\.random"):
         mdp.step(0, 0, rng="seed")
     with pytest.raises(TypeError, match="rng: expected"):
         mdp.reset(np.random.RandomState(0))  # the legacy global-style generator is refused

@@ -11,17 +11,27 @@ from rlbook import policy as pol
 from rlbook.mdp import FiniteMDP
 
 # A(0) = {0, 2}, A(1) = {1}, A(2) = {0, 1, 2}, state 3 terminal (every action).
-ALLOWED = np.array([[True, False, True], [False, True, False], [True, True, True],
-                    [False, False, False]])  # fmt: skip
+ALLOWED = np.array(
+    [
+        [True, False, True],
+        [False, True, False],
+        [True, True, True],
+        [False, False, False],
+    ]
+)
 
 
 def masked_mdp() -> FiniteMDP:
     P = np.zeros((4, 3, 4))
     P[ALLOWED, 3] = 1.0
     return FiniteMDP.from_arrays(
-        P, np.zeros((4, 3)), gamma=1.0, terminal=[False, False, False, True],
-        state_labels=["s0", "s1", "s2", "end"], action_labels=["a", "b", "c"],
-    )  # fmt: skip
+        P,
+        np.zeros((4, 3)),
+        gamma=1.0,
+        terminal=[False, False, False, True],
+        state_labels=["s0", "s1", "s2", "end"],
+        action_labels=["a", "b", "c"],
+    )
 
 
 def within(count, n, p, sigmas=5.0) -> bool:
@@ -112,8 +122,9 @@ def test_softmax():
     np.testing.assert_allclose(pol.softmax(H), [[1 / 7, 2 / 7, 4 / 7]])
     z = 3 + math.sqrt(2)
     np.testing.assert_allclose(pol.softmax(H, tau=2.0), [[1 / z, math.sqrt(2) / z, 2 / z]])
-    np.testing.assert_allclose(pol.softmax(H, allowed=np.array([[True, True, False]])),
-                               [[1 / 3, 2 / 3, 0]])  # fmt: skip
+    np.testing.assert_allclose(
+        pol.softmax(H, allowed=np.array([[True, True, False]])), [[1 / 3, 2 / 3, 0]]
+    )
     np.testing.assert_allclose(pol.softmax(np.array([1000.0, 1000.0])), [0.5, 0.5])  # no overflow
     cold = pol.softmax(np.array([1.0, 2.0]), tau=1e-3)
     np.testing.assert_allclose(cold, [0.0, 1.0], atol=1e-12)
@@ -158,7 +169,7 @@ def test_check_policy():
         pol.check_policy(mdp, pi[:, :2])
     bad = pi.copy()
     bad[2] = [1.5, -0.5, 0.0]
-    with pytest.raises(ValueError, match="action 'b' in state 's2' is -0.5, not in"):
+    with pytest.raises(ValueError, match=r"action 'b' in state 's2' is -0\.5, not in"):
         pol.check_policy(mdp, bad)
     bad = pi.copy()
     bad[2, 0] = np.nan
@@ -166,8 +177,9 @@ def test_check_policy():
         pol.check_policy(mdp, bad)
     bad = pi.copy()
     bad[0] = [0.5, 0.5, 0.0]
-    with pytest.raises(ValueError, match="action 'b' is not allowed in state 's0' but has "
-                                         "probability 0.5"):  # fmt: skip
+    with pytest.raises(
+        ValueError, match=r"action 'b' is not allowed in state 's0' but has probability 0\.5"
+    ):
         pol.check_policy(mdp, bad)
     bad = pi.copy()
     bad[2] = [0.5, 0.25, 0.0]
