@@ -20,47 +20,20 @@ from rlbook._validation import (
     check_runs,
     seed_of,
 )
-from rlbook.bandits.problems import (
-    PROBLEMS,
-    Bandit,
-    _table,
-    binary,
-    binary_a,
-    binary_b,
-    builder,
-    describe,
-    make,
-    names,
-    testbed,
-    testbed_nonstationary,
-)
+from rlbook.bandits.problems import Bandit, _table
 from rlbook.results import BanditResult
 
+# The methods defined here; rlbook.bandits re-exports them with the problems and the result.
 __all__ = [
-    "PROBLEMS",
-    "Bandit",
-    "BanditResult",
-    "binary",
-    "binary_a",
-    "binary_b",
-    "builder",
-    "describe",
     "epsilon_greedy",
     "gradient_bandit",
     "learning_automaton",
-    "make",
-    "names",
     "softmax",
     "supervised",
-    "testbed",
-    "testbed_nonstationary",
     "ucb",
 ]
 
 Progress = Callable[[int, int], object]
-
-
-# ---------------------------------------------------------------------- the result
 
 
 # ---------------------------------------------------------------------- the lockstep run loop
@@ -82,9 +55,14 @@ class _Batch:
 
 
 def _start(
-    method: str, problem: Bandit, steps: int, runs: int | None, rng: RNGLike, progress: Any,
+    method: str,
+    problem: Bandit,
+    steps: int,
+    runs: int | None,
+    rng: RNGLike,
+    progress: Any,
     binary: bool = False,
-) -> _Batch:  # fmt: skip
+) -> _Batch:
     if not isinstance(problem, Bandit):
         kind = type(problem).__name__
         raise TypeError(f"{method}: problem must be a Bandit (e.g. make('testbed')), got {kind}")
@@ -102,11 +80,15 @@ def _start(
 
 
 def _play(
-    b: _Batch, method: str, params: dict, select: Callable[[int], np.ndarray],
-    learn: Callable[[int, np.ndarray, np.ndarray], None], estimates: np.ndarray,
+    b: _Batch,
+    method: str,
+    params: dict,
+    select: Callable[[int], np.ndarray],
+    learn: Callable[[int, np.ndarray, np.ndarray], None],
+    estimates: np.ndarray,
     progress: Progress | None,
-) -> BanditResult:  # fmt: skip
-    """t = 1..steps: A_t = select(t), R_t from the bandit, learn(t, A_t, R_t), then q* drifts.
+) -> BanditResult:
+    """The lockstep loop: A_t = select(t), R_t, learn(t, A_t, R_t), then q* drifts; t = 1..steps.
 
     ``learn`` updates the learner's arrays in place; ``estimates`` is the one to report.
     """
@@ -135,8 +117,17 @@ def _play(
 
     # The (steps, runs) records are returned as (runs, steps) views, not copied: at the size of
     # Exercise 2.5 (2000 runs x 10_000 steps) a copy would cost a second and 340 MB.
-    return BanditResult(method, params, out(rewards.T), out(optimal.T), out(estimates.copy()),
-                        out(q.copy()), b.seed, out(actions.T), problem.name)  # fmt: skip
+    return BanditResult(
+        method,
+        params,
+        rewards=out(rewards.T),
+        optimal=out(optimal.T),
+        estimates=out(estimates.copy()),
+        q_star=out(q.copy()),
+        seed=b.seed,
+        actions=out(actions.T),
+        problem=problem.name,
+    )
 
 
 def _argmax(Q: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -158,7 +149,14 @@ def _step_size(alpha: float | None) -> float | None:
     return None if alpha is None else check_interval("alpha", alpha, 0.0, 1.0, low_open=True)
 
 
-def _update_values(Q, N, rows, A, R, alpha) -> None:
+def _update_values(
+    Q: np.ndarray,
+    N: np.ndarray,
+    rows: np.ndarray,
+    A: np.ndarray,
+    R: np.ndarray,
+    alpha: float | None,
+) -> None:
     """N(A) <- N(A) + 1;  Q(A) <- Q(A) + 1/N(A) [R - Q(A)]  (or alpha [R - Q(A)])."""
     N[rows, A] += 1
     step = 1.0 / N[rows, A] if alpha is None else alpha
@@ -167,10 +165,16 @@ def _update_values(Q, N, rows, A, R, alpha) -> None:
 
 # ---------------------------------------------------------------------- action-value methods
 def epsilon_greedy(
-    problem: Bandit, *, steps: int, epsilon: float, alpha: float | None = None,
-    initial: float = 0.0, runs: int | None = None, rng: RNGLike = None,
+    problem: Bandit,
+    *,
+    steps: int,
+    epsilon: float,
+    alpha: float | None = None,
+    initial: float = 0.0,
+    runs: int | None = None,
+    rng: RNGLike = None,
     progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+) -> BanditResult:
     """Epsilon-greedy action selection with incremental action values (sections 2.2-2.6).
 
     A_t = argmax_a Q_t(a) (ties at random) with probability 1 - epsilon, else an action drawn
@@ -222,10 +226,16 @@ def epsilon_greedy(
 
 
 def softmax(
-    problem: Bandit, *, steps: int, tau: float, alpha: float | None = None,
-    initial: float = 0.0, runs: int | None = None, rng: RNGLike = None,
+    problem: Bandit,
+    *,
+    steps: int,
+    tau: float,
+    alpha: float | None = None,
+    initial: float = 0.0,
+    runs: int | None = None,
+    rng: RNGLike = None,
     progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+) -> BanditResult:
     """Softmax (Gibbs, Boltzmann) action selection over action values (1st ed., 2.3).
 
     A_t ~ pi_t(a) = exp(Q_t(a) / tau) / sum_b exp(Q_t(b) / tau), and Q is updated as in
@@ -261,19 +271,27 @@ def softmax(
     b = _start("softmax", problem, steps, runs, rng, progress)
     Q, N = b.table(initial), b.table(0.0)
 
+    def select(t: int) -> np.ndarray:
+        return _policy.sample_rows(_policy.softmax(Q, tau), b.rng)
+
     def learn(t: int, A: np.ndarray, R: np.ndarray) -> None:
         _update_values(Q, N, b.rows, A, R, alpha)
 
     params = {"tau": tau, "alpha": alpha, "initial": initial}
-    return _play(b, "softmax", params, lambda t: _policy.sample_rows(_policy.softmax(Q, tau), b.rng), learn,
-                 Q, progress)  # fmt: skip
+    return _play(b, "softmax", params, select, learn, Q, progress)
 
 
 def ucb(
-    problem: Bandit, *, steps: int, c: float, alpha: float | None = None,
-    initial: float = 0.0, runs: int | None = None, rng: RNGLike = None,
+    problem: Bandit,
+    *,
+    steps: int,
+    c: float,
+    alpha: float | None = None,
+    initial: float = 0.0,
+    runs: int | None = None,
+    rng: RNGLike = None,
     progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+) -> BanditResult:
     """Upper-confidence-bound action selection (section 2.7, eq. 2.10).
 
     A_t = argmax_a [Q_t(a) + c sqrt(ln t / N_t(a))], where an action with N_t(a) = 0 counts as
@@ -322,9 +340,15 @@ def ucb(
 
 # ---------------------------------------------------------------------- preferences, automata
 def gradient_bandit(
-    problem: Bandit, *, steps: int, alpha: float, baseline: bool = True,
-    runs: int | None = None, rng: RNGLike = None, progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+    problem: Bandit,
+    *,
+    steps: int,
+    alpha: float,
+    baseline: bool = True,
+    runs: int | None = None,
+    rng: RNGLike = None,
+    progress: Progress | None = None,
+) -> BanditResult:
     """The gradient bandit algorithm: stochastic gradient ascent on preferences (section 2.8).
 
     H_1(a) = 0, A_t ~ pi_t = softmax(H_t) (eq. 2.11), and for every a (eq. 2.12)
@@ -383,9 +407,15 @@ def gradient_bandit(
 
 
 def learning_automaton(
-    problem: Bandit, *, steps: int, alpha: float, beta: float = 0.0,
-    runs: int | None = None, rng: RNGLike = None, progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+    problem: Bandit,
+    *,
+    steps: int,
+    alpha: float,
+    beta: float = 0.0,
+    runs: int | None = None,
+    rng: RNGLike = None,
+    progress: Progress | None = None,
+) -> BanditResult:
     """Linear learning automata, L_R-I and L_R-P, on a binary bandit (1st ed., section 2.4).
 
     pi_1(a) = 1/k and A_t ~ pi_t. On a success (R_t = 1) the action taken moves toward
@@ -421,6 +451,9 @@ def learning_automaton(
     b = _start("learning_automaton", problem, steps, runs, rng, progress, binary=True)
     pi = b.table(1.0 / b.k)
 
+    def select(t: int) -> np.ndarray:
+        return _policy.sample_rows(pi, b.rng)
+
     def learn(t: int, A: np.ndarray, R: np.ndarray) -> None:
         success, failure = alpha * R, beta * (1.0 - R)  # per run: alpha or 0, 0 or beta
         spread = failure / (b.k - 1)
@@ -429,14 +462,17 @@ def learning_automaton(
         pi[b.rows, A] += success - spread
 
     params = {"alpha": alpha, "beta": beta}
-    return _play(b, "learning_automaton", params, lambda t: _policy.sample_rows(pi, b.rng), learn, pi,
-                 progress)  # fmt: skip
+    return _play(b, "learning_automaton", params, select, learn, pi, progress)
 
 
 def supervised(
-    problem: Bandit, *, steps: int, runs: int | None = None, rng: RNGLike = None,
+    problem: Bandit,
+    *,
+    steps: int,
+    runs: int | None = None,
+    rng: RNGLike = None,
     progress: Progress | None = None,
-) -> BanditResult:  # fmt: skip
+) -> BanditResult:
     """The supervised-learning method on a two-armed binary bandit (1st ed., section 2.4).
 
     Each play is turned into an instruction: the "correct" action is A_t after a success and
@@ -468,7 +504,10 @@ def supervised(
         raise ValueError(f"supervised needs a binary bandit with 2 actions, got k={b.k}")
     counts = b.table(0.0)
 
+    def select(t: int) -> np.ndarray:
+        return _argmax(counts, b.rng)  # the action labelled correct most often
+
     def learn(t: int, A: np.ndarray, R: np.ndarray) -> None:
         counts[b.rows, np.where(R == 1, A, 1 - A)] += 1  # the action labelled correct
 
-    return _play(b, "supervised", {}, lambda t: _argmax(counts, b.rng), learn, counts, progress)
+    return _play(b, "supervised", {}, select, learn, counts, progress)
