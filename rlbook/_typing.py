@@ -16,6 +16,10 @@ ended, and it reports the runs it cut short itself.
 
 The lockstep loop (:class:`rlbook.engine.episodes.Episodes`) takes any of them; code
 dispatches on these protocols (``isinstance(env, DiscreteSimulator)``), never on ``hasattr``.
+
+The sizes, tables and bounds are read-only properties of the protocols, so that a frozen
+dataclass (:class:`rlbook.FiniteMDP`) satisfies them for a type checker as well as a class
+with plain attributes does; at run time ``isinstance`` checks only that they exist.
 """
 
 from __future__ import annotations
@@ -50,7 +54,10 @@ class Step(NamedTuple):
 class Simulator(Protocol):
     """A batch of independent runs, stepped with one call (either flavour)."""
 
-    n_actions: int
+    @property
+    def n_actions(self) -> int:
+        """The number of actions A; actions are the ints ``0 .. A - 1``."""
+        ...
 
     def reset(self, rng: RNGLike = None, size: int | None = None) -> np.ndarray:
         """Start states for ``size`` runs (one state when ``size`` is None)."""
@@ -65,23 +72,40 @@ class Simulator(Protocol):
 class DiscreteSimulator(Simulator, Protocol):
     """Integer states ``0 .. n_states - 1``, with ``allowed[s, a]`` saying whether a is in A(s)."""
 
-    n_states: int
-    allowed: np.ndarray
+    @property
+    def n_states(self) -> int:
+        """The number of states S."""
+        ...
+
+    @property
+    def allowed(self) -> np.ndarray:
+        """The action sets A(s) as an (S, A) bool array."""
+        ...
 
 
 @runtime_checkable
 class ContinuousSimulator(Simulator, Protocol):
     """States are (runs, d) float arrays within the bounds ``low`` and ``high`` (each (d,))."""
 
-    low: np.ndarray
-    high: np.ndarray
+    @property
+    def low(self) -> np.ndarray:
+        """The lower bound of each state variable, shape (d,)."""
+        ...
+
+    @property
+    def high(self) -> np.ndarray:
+        """The upper bound of each state variable, shape (d,)."""
+        ...
 
 
 @runtime_checkable
 class Discounted(Protocol):
     """A simulator that carries its discount ``gamma`` (a FiniteMDP does; gymnasium's don't)."""
 
-    gamma: float
+    @property
+    def gamma(self) -> float:
+        """The discount factor, in [0, 1]."""
+        ...
 
 
 @runtime_checkable
@@ -92,7 +116,10 @@ class StatefulSimulator(Protocol):
     gymnasium time limit); ``reset_runs`` restarts the runs that ended.
     """
 
-    truncated: np.ndarray
+    @property
+    def truncated(self) -> np.ndarray:
+        """Which runs the simulator cut short at its last step, shape (runs,)."""
+        ...
 
     def reset_runs(self, next_state: np.ndarray, done: np.ndarray, rng: RNGLike) -> np.ndarray:
         """The states to act from next: fresh starts for the runs in ``done``."""

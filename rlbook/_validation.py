@@ -147,10 +147,13 @@ PROB_TOL = 1e-8
 
 def check_sizes(n_states: object, n_actions: object) -> tuple[int, int]:
     """The sizes S and A as positive ints."""
-    for name, n in (("n_states", n_states), ("n_actions", n_actions)):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"{name} must be a positive integer, got {n!r}")
-    return int(n_states), int(n_actions)
+    return _size("n_states", n_states), _size("n_actions", n_actions)
+
+
+def _size(name: str, n: object) -> int:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"{name} must be a positive integer, got {n!r}")
+    return int(n)
 
 
 def as_array(name: str, values: Any, dtype: Any, shape: tuple[int, ...]) -> np.ndarray:
@@ -165,9 +168,12 @@ def as_array(name: str, values: Any, dtype: Any, shape: tuple[int, ...]) -> np.n
             raise ValueError(f"{name} must hold booleans, got {array.dtype} values")
         return array.astype(bool)
     if np.issubdtype(dtype, np.integer):
-        if array.size and not np.issubdtype(array.dtype, np.integer):
-            if not np.all(np.isfinite(array)) or np.any(array != np.round(array)):
-                raise ValueError(f"{name} must hold integers, got {array.dtype} values")
+        if (
+            array.size
+            and not np.issubdtype(array.dtype, np.integer)
+            and (not np.all(np.isfinite(array)) or np.any(array != np.round(array)))
+        ):
+            raise ValueError(f"{name} must hold integers, got {array.dtype} values")
         return array.astype(np.int64)
     try:
         return array.astype(dtype)

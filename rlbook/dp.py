@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Iterable
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -59,8 +60,6 @@ __all__ = [
 HISTORY_LIMIT = 10_000
 
 
-
-
 # ---------------------------------------------------------------------- the Bellman operator
 @dataclasses.dataclass(frozen=True)
 class _Model:
@@ -69,7 +68,9 @@ class _Model:
     S: int
     A: int
     gamma: float
-    gP: sp.csr_array  # gamma * p(s' | s, a), (S * A) x S, columns of terminal states dropped
+    # gamma * p(s' | s, a), (S * A) x S, columns of terminal states dropped. Named after the
+    # notes' gamma P, as the sweeps' locals are (the reason pyproject turns N806 off).
+    gP: sp.csr_array  # noqa: N815
     r: np.ndarray  # r(s, a), (S, A), 0 outside A(s)
     r_max: np.ndarray  # r(s, a) with -inf outside A(s), so that a max never picks those
 
@@ -91,7 +92,7 @@ def _q(m: _Model, V: np.ndarray) -> np.ndarray:
 
 
 def _policy_operator(m: _Model, pi: np.ndarray) -> tuple[sp.csr_array, np.ndarray]:
-    """gamma P_pi (S x S) and r_pi (S,) of the policy ``pi``."""
+    """The discounted dynamics gamma P_pi (S x S) and rewards r_pi (S,) of the policy ``pi``."""
     flat = pi.ravel()
     used = np.flatnonzero(flat > 0)
     # Pi[s, s * A + a] = pi(a | s): P_pi = Pi @ P averages the rows of each state's actions.
@@ -132,8 +133,12 @@ def _check_episodes_end(mdp: FiniteMDP, used: np.ndarray, what: str) -> None:
     One breadth-first search backwards over the support of P from the terminal states.
     """
     edge = used[mdp.pair]  # backwards along the support of P, from the terminal states
-    reached = reachable(mdp.n_states, mdp.next_state[edge], mdp.pair[edge] // mdp.n_actions,
-                        np.flatnonzero(mdp.terminal))
+    reached = reachable(
+        mdp.n_states,
+        mdp.next_state[edge],
+        mdp.pair[edge] // mdp.n_actions,
+        np.flatnonzero(mdp.terminal),
+    )
     stuck = np.flatnonzero(~reached)
     if stuck.size:
         raise ValueError(
@@ -154,7 +159,9 @@ def _check_policy(mdp: FiniteMDP, policy: object, gamma: float) -> np.ndarray:
 Sweep = Callable[[np.ndarray, np.ndarray], None]  # sweep(v_k, out) writes v_{k+1} to out
 
 
-def _iterate(sweep: Sweep, V: np.ndarray, tol: float, max_sweeps: int, record: bool) -> tuple:
+def _iterate(
+    sweep: Sweep, V: np.ndarray, tol: float, max_sweeps: int, record: bool
+) -> tuple[np.ndarray, bool, float, list[float], list[np.ndarray]]:
     """Repeat ``sweep`` until max_s |v_{k+1}(s) - v_k(s)| < tol, or ``max_sweeps`` times.
 
     Returns (V, converged, delta, deltas, history). Two buffers are swapped between sweeps,
@@ -178,12 +185,28 @@ def _iterate(sweep: Sweep, V: np.ndarray, tol: float, max_sweeps: int, record: b
     return V, converged, delta, deltas, history
 
 
-def _result(m: _Model, method: str, V, converged, delta, deltas, history, **extra) -> DPResult:
+def _result(
+    m: _Model,
+    method: str,
+    V: np.ndarray,
+    converged: bool,
+    delta: float,
+    deltas: list[float],
+    history: list[np.ndarray],
+    **extra: Any,
+) -> DPResult:
     return DPResult(
-        V=np.array(V), Q=np.array(_q(m, V)), iterations=len(deltas), converged=bool(converged),
-        delta=float(delta), deltas=np.array(np.asarray(deltas, dtype=float)),
-        history=tuple(np.array(v) for v in history), method=method, gamma=m.gamma, **extra,
-    )  # fmt: skip
+        V=np.array(V),
+        Q=np.array(_q(m, V)),
+        iterations=len(deltas),
+        converged=bool(converged),
+        delta=float(delta),
+        deltas=np.array(np.asarray(deltas, dtype=float)),
+        history=tuple(np.array(v) for v in history),
+        method=method,
+        gamma=m.gamma,
+        **extra,
+    )
 
 
 def _jacobi(M: sp.csr_array, r: np.ndarray) -> Sweep:
@@ -322,10 +345,16 @@ def greedy_policy(
 
 
 def policy_evaluation(
-    mdp: FiniteMDP, policy: np.ndarray, *, tol: float = 1e-8, in_place: bool = False,
-    max_sweeps: int = 100_000, gamma: float | None = None, V0: np.ndarray | None = None,
+    mdp: FiniteMDP,
+    policy: np.ndarray,
+    *,
+    tol: float = 1e-8,
+    in_place: bool = False,
+    max_sweeps: int = 100_000,
+    gamma: float | None = None,
+    V0: np.ndarray | None = None,
     history: bool | None = None,
-) -> DPResult:  # fmt: skip
+) -> DPResult:
     """Iterative policy evaluation: v_pi by repeated sweeps (section 4.1, eq. 4.5).
 
     v_{k+1}(s) = sum_a pi(a|s) sum_{s',r} p(s',r|s,a) [r + gamma v_k(s')]
@@ -423,14 +452,18 @@ def exact_policy_evaluation(
     V = np.zeros(mdp.n_states)
     V[live] = np.atleast_1d(spla.spsolve(system, r_pi[live]))
     residual = float(np.abs(r_pi + M @ V - V).max())
-    return _result(m, "exact_policy_evaluation", V, True, residual, [], [],
-                   evaluated=np.array(pi))  # fmt: skip
+    return _result(m, "exact_policy_evaluation", V, True, residual, [], [], evaluated=np.array(pi))
 
 
 def policy_iteration(
-    mdp: FiniteMDP, *, tol: float = 1e-8, policy: np.ndarray | None = None,
-    max_iterations: int = 1000, gamma: float | None = None, evaluation: str = "iterative",
-) -> DPResult:  # fmt: skip
+    mdp: FiniteMDP,
+    *,
+    tol: float = 1e-8,
+    policy: np.ndarray | None = None,
+    max_iterations: int = 1000,
+    gamma: float | None = None,
+    evaluation: str = "iterative",
+) -> DPResult:
     """Policy iteration: evaluate, improve, until the policy is stable (section 4.3).
 
     pi_0 -E-> v_{pi_0} -I-> pi_1 -E-> v_{pi_1} -I-> ... -I-> pi_*, improving by
@@ -494,9 +527,19 @@ def policy_iteration(
         if stable or not result.converged:
             converged = stable and result.converged
             break
-    return _result(_model(mdp, gamma), "policy_iteration", V, converged, deltas[-1], deltas,
-                   [], evaluated=policies[-1], policies=tuple(policies), values=tuple(values),
-                   atol=tol)  # fmt: skip
+    return _result(
+        _model(mdp, gamma),
+        "policy_iteration",
+        V,
+        converged,
+        deltas[-1],
+        deltas,
+        [],
+        evaluated=policies[-1],
+        policies=tuple(policies),
+        values=tuple(values),
+        atol=tol,
+    )
 
 
 def _improve(pi: np.ndarray, Q: np.ndarray, tol: float) -> tuple[np.ndarray, bool]:
@@ -507,9 +550,15 @@ def _improve(pi: np.ndarray, Q: np.ndarray, tol: float) -> tuple[np.ndarray, boo
 
 
 def value_iteration(
-    mdp: FiniteMDP, *, tol: float = 1e-8, in_place: bool = False, max_sweeps: int = 100_000,
-    gamma: float | None = None, V0: np.ndarray | None = None, history: bool | None = None,
-) -> DPResult:  # fmt: skip
+    mdp: FiniteMDP,
+    *,
+    tol: float = 1e-8,
+    in_place: bool = False,
+    max_sweeps: int = 100_000,
+    gamma: float | None = None,
+    V0: np.ndarray | None = None,
+    history: bool | None = None,
+) -> DPResult:
     """Value iteration: the Bellman optimality backup as a sweep (section 4.4, eq. 4.10).
 
     v_{k+1}(s) = max_{a in A(s)} sum_{s',r} p(s',r|s,a) [r + gamma v_k(s')]
@@ -558,7 +607,9 @@ def value_iteration(
     return _result(m, "value_iteration", *outcome, atol=tol)
 
 
-def _vi_setup(mdp, gamma, tol, max_sweeps, V0) -> tuple[float, float, int, np.ndarray, _Model]:
+def _vi_setup(
+    mdp: FiniteMDP, gamma: float | None, tol: float, max_sweeps: int, V0: np.ndarray | None
+) -> tuple[float, float, int, np.ndarray, _Model]:
     gamma = _gamma(mdp, gamma)
     tol = check_positive("tol", tol)
     max_sweeps = check_count("max_sweeps", max_sweeps)
@@ -569,10 +620,16 @@ def _vi_setup(mdp, gamma, tol, max_sweeps, V0) -> tuple[float, float, int, np.nd
 
 
 def async_value_iteration(
-    mdp: FiniteMDP, *, order: str | np.ndarray = "random", tol: float = 1e-8,
-    max_sweeps: int = 100_000, rng: RNGLike = None, gamma: float | None = None,
-    V0: np.ndarray | None = None, history: bool | None = None,
-) -> DPResult:  # fmt: skip
+    mdp: FiniteMDP,
+    *,
+    order: str | np.ndarray = "random",
+    tol: float = 1e-8,
+    max_sweeps: int = 100_000,
+    rng: RNGLike = None,
+    gamma: float | None = None,
+    V0: np.ndarray | None = None,
+    history: bool | None = None,
+) -> DPResult:
     """Asynchronous value iteration: one state backed up at a time (section 4.5).
 
     v(s) <- max_{a in A(s)} sum_{s',r} p(s',r|s,a) [r + gamma v(s')]

@@ -51,7 +51,6 @@ from rlbook._validation import (
 DENSE_LIMIT = 50_000_000
 
 
-
 @dataclasses.dataclass(frozen=True, eq=False, repr=False)
 class FiniteMDP:
     """A finite Markov decision process p(s', r | s, a) with a batched simulator.
@@ -196,9 +195,7 @@ class FiniteMDP:
         bad = np.flatnonzero((next_state < 0) | (next_state >= S))
         if bad.size:
             k = bad[0]
-            raise ValueError(
-                f"{where(k)}: next state {next_state[k]} is out of range 0..{S - 1}"
-            )
+            raise ValueError(f"{where(k)}: next state {next_state[k]} is out of range 0..{S - 1}")
         for field, values in (("probability", prob), ("reward", reward)):
             bad = np.flatnonzero(~np.isfinite(values))
             if bad.size:
@@ -260,6 +257,7 @@ class FiniteMDP:
                     f"outside the {grid_shape[0]} x {grid_shape[1]} grid (use (-1, -1) for a "
                     f"state that is not drawn)"
                 )
+        noise = None if std is None or not std.any() else readonly(np.ascontiguousarray(std))
         return cls(
             n_states=S,
             n_actions=A,
@@ -271,7 +269,7 @@ class FiniteMDP:
             initial=readonly(np.ascontiguousarray(initial)),
             gamma=check_gamma(gamma),
             allowed=readonly(np.ascontiguousarray(allowed)),
-            reward_std=None if std is None or not std.any() else readonly(np.ascontiguousarray(std)),
+            reward_std=noise,
             state_labels=labels,
             action_labels=actions,
             grid_shape=grid_shape,
@@ -348,9 +346,18 @@ class FiniteMDP:
         rows, cols = np.nonzero(flat)
         indptr = np.searchsorted(rows, np.arange(S * A + 1))
         return cls.from_outcomes(
-            S, A, indptr, cols, flat[rows, cols], R.reshape(S * A, S)[rows, cols],
-            gamma=gamma, initial=initial, terminal=terminal, allowed=allowed, **labels,
-        )  # fmt: skip
+            S,
+            A,
+            indptr,
+            cols,
+            flat[rows, cols],
+            R.reshape(S * A, S)[rows, cols],
+            gamma=gamma,
+            initial=initial,
+            terminal=terminal,
+            allowed=allowed,
+            **labels,
+        )
 
     @classmethod
     def from_transitions(
@@ -482,22 +489,20 @@ class FiniteMDP:
         except TypeError:  # an unhashable list or array: a distribution
             is_label = False
         if is_label:
-            dist = np.zeros(self.n_states)
-            dist[self.state_index(initial)] = 1.0
-        elif isinstance(initial, Hashable) and (
-            np.ndim(initial) == 0 or len(initial) != self.n_states
-        ):  # not a distribution (one entry per state): an unknown label, say so
-            raise self._unknown_state(initial)
-        else:
-            dist = initial
-        dist = check_distribution("initial", dist, self.n_states, self.state_labels)
+            one_hot = np.zeros(self.n_states)
+            one_hot[self._label_index[initial]] = 1.0  # a label: ``in`` found it hashable
+            initial = one_hot
+        elif isinstance(initial, Hashable) and not _one_per_state(initial, self.n_states):
+            raise self._unknown_state(initial)  # not a distribution: an unknown label, say so
+        dist = check_distribution("initial", initial, self.n_states, self.state_labels)
         return dataclasses.replace(self, initial=readonly(np.ascontiguousarray(dist)))
 
     # ------------------------------------------------------------------ derived views
     @cached_property
     def pair(self) -> np.ndarray:
         """The pair index ``s * A + a`` of every outcome, shape (K,)."""
-        return readonly(np.ascontiguousarray(np.repeat(np.arange(self.n_states * self.n_actions), np.diff(self.indptr))))
+        pair = np.repeat(np.arange(self.n_states * self.n_actions), np.diff(self.indptr))
+        return readonly(np.ascontiguousarray(pair))
 
     @cached_property
     def R(self) -> np.ndarray:
@@ -568,9 +573,12 @@ class FiniteMDP:
             raise self._unknown_state(label) from None
 
     def _unknown_state(self, label: Any) -> ValueError:
-        if isinstance(label, (int, np.integer)) and not isinstance(label, bool):
-            if self.state_labels == tuple(range(self.n_states)):
-                return ValueError(f"state {label} is out of range 0..{self.n_states - 1}")
+        if (
+            isinstance(label, (int, np.integer))
+            and not isinstance(label, bool)
+            and self.state_labels == tuple(range(self.n_states))
+        ):
+            return ValueError(f"state {label} is out of range 0..{self.n_states - 1}")
         return unknown_name("state", label, map(str, self.state_labels[:50]))
 
     def to_grid(self, values: np.ndarray) -> np.ndarray:
@@ -586,7 +594,8 @@ class FiniteMDP:
         ndarray, shape (..., rows, cols)
             The values at their states' cells, NaN at cells with no state.
         """
-        if self.grid_shape is None:
+        cells = self.grid_cells
+        if self.grid_shape is None or cells is None:
             raise ValueError(f"{self.name} is not a grid world: it has no grid layout")
         values = np.asarray(values, dtype=float)
         if values.shape[-1:] != (self.n_states,):
@@ -594,8 +603,8 @@ class FiniteMDP:
                 f"values must have a last axis of {self.n_states} states, got shape {values.shape}"
             )
         grid = np.full(values.shape[:-1] + self.grid_shape, np.nan)
-        drawn = self.grid_cells[:, 0] >= 0
-        rows, cols = self.grid_cells[drawn].T
+        drawn = cells[:, 0] >= 0
+        rows, cols = cells[drawn].T
         grid[..., rows, cols] = values[..., drawn]
         return grid
 
@@ -624,8 +633,10 @@ class FiniteMDP:
 
     @cached_property
     def _initial_cumulative(self) -> tuple[np.ndarray, int]:
-        """The cumulative start distribution, and the last state with a positive start
-        probability (each episode's restart draws from these)."""
+        """The cumulative start distribution, and the last state of positive start probability.
+
+        Each episode's restart draws from these.
+        """
         return np.cumsum(self.initial), int(np.flatnonzero(self.initial > 0)[-1])
 
     def step(self, s: np.ndarray | int, a: np.ndarray | int, rng: RNGLike = None) -> Step:
@@ -687,21 +698,22 @@ class FiniteMDP:
 
     # ------------------------------------------------------------------ comparison, repr
     def __eq__(self, other: object) -> bool:
+        """Same sizes, discount and dynamics (the canonical outcome arrays); labels aside."""
         if not isinstance(other, FiniteMDP):
             return NotImplemented
-        same = (self.n_states, self.n_actions, self.gamma) == (
-            other.n_states,
-            other.n_actions,
-            other.gamma,
+        sizes = (self.n_states, self.n_actions, self.gamma)
+        same = sizes == (other.n_states, other.n_actions, other.gamma)
+        arrays = ("indptr", "next_state", "prob", "reward", "terminal", "initial", "allowed")
+        return (
+            same
+            and all(np.array_equal(getattr(self, f), getattr(other, f)) for f in arrays)
+            and _same_std(self.reward_std, other.reward_std)
         )
-        return same and all(
-            np.array_equal(getattr(self, f), getattr(other, f))
-            for f in ("indptr", "next_state", "prob", "reward", "terminal", "initial", "allowed")
-        ) and _same_std(self.reward_std, other.reward_std)  # fmt: skip
 
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
+        """``FiniteMDP(name: sizes, outcomes, gamma)``."""
         return (
             f"FiniteMDP({self.name!r}: {self.n_states} states ({int(self.terminal.sum())} "
             f"terminal), {self.n_actions} actions, {self.prob.size} outcomes, "
@@ -716,9 +728,21 @@ def _same_std(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     return np.array_equal(a, b)
 
 
+def _one_per_state(x: Any, n: int) -> bool:
+    """Whether ``x`` (any object: a label or a distribution) has ``n`` entries on its first axis.
+
+    A tuple of S numbers is hashable but is a distribution; a scalar or a tuple of another
+    length is a label.
+    """
+    return np.ndim(x) != 0 and len(x) == n
+
+
 def _is_sorted(*keys: np.ndarray) -> bool:
-    """Whether consecutive outcomes are in lexicographic order of ``keys`` (most significant
-    first), in which case the canonical sort can be skipped."""
+    """Whether consecutive outcomes are in lexicographic order of ``keys``.
+
+    The keys come most significant first; when they are in order, the canonical sort can be
+    skipped.
+    """
     tied = np.ones(max(keys[0].size - 1, 0), bool)  # equal on every key looked at so far
     for key in keys:
         step = np.diff(key)
@@ -728,7 +752,13 @@ def _is_sorted(*keys: np.ndarray) -> bool:
     return True
 
 
-def _canonical(pair, next_state, prob, reward, std):
+def _canonical(
+    pair: np.ndarray,
+    next_state: np.ndarray,
+    prob: np.ndarray,
+    reward: np.ndarray,
+    std: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
     """Sort outcomes by (pair, s', r, std) and merge the equal ones."""
     if not _is_sorted(pair, next_state, reward, *(() if std is None else (std,))):
         keys = [reward, next_state, pair] if std is None else [std, reward, next_state, pair]

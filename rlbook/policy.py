@@ -20,6 +20,8 @@ decide the policy.
 
 from __future__ import annotations
 
+from collections.abc import Hashable, Sequence
+
 import numpy as np
 
 from rlbook._typing import DiscreteSimulator
@@ -61,8 +63,11 @@ def row_max(Q: np.ndarray) -> np.ndarray:
 
 
 def _set_tables(width: int) -> tuple[np.ndarray, ...]:
-    """For every set of ``width`` actions coded as bits (bit a for action a): whether it has
-    several members, its size, its members in increasing order (then zeros), its first."""
+    """Lookup tables for every set of ``width`` actions, coded as bits (bit a for action a).
+
+    For each code: whether the set has several members, its size, its members in increasing
+    order (then zeros), and its first member.
+    """
     bits = (np.arange(2**width)[:, None] >> np.arange(width)) & 1
     size = bits.sum(axis=1).astype(np.uint8)
     members = np.argsort(1 - bits, axis=1, kind="stable").astype(np.intp)  # set bits first
@@ -108,12 +113,12 @@ def _masked(Q: np.ndarray, allowed: np.ndarray | None) -> np.ndarray:
     return np.where(allowed, Q, -np.inf)
 
 
-def uniform(mdp) -> np.ndarray:
+def uniform(mdp: DiscreteSimulator) -> np.ndarray:
     """The equiprobable random policy over each state's allowed actions, shape (S, A).
 
     Parameters
     ----------
-    mdp : FiniteMDP
+    mdp : FiniteMDP or DiscreteSimulator
         The MDP whose action sets A(s) (``mdp.allowed``) the policy spreads over.
 
     Returns
@@ -241,9 +246,7 @@ def epsilon_greedy(
     return epsilon * explore + (1.0 - epsilon) * greedy(Q, allowed, atol=atol)
 
 
-def softmax(
-    H: np.ndarray, tau: float = 1.0, allowed: np.ndarray | None = None
-) -> np.ndarray:
+def softmax(H: np.ndarray, tau: float = 1.0, allowed: np.ndarray | None = None) -> np.ndarray:
     """The Gibbs (Boltzmann) policy pi(a | s) proportional to exp(H[s, a] / tau).
 
     Parameters
@@ -313,7 +316,7 @@ def sample_rows(probs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         The index drawn from each row.
     """
     cum = np.cumsum(probs, axis=-1)
-    u = rng.random(cum.shape[:-1] + (1,)) * cum[..., -1:]
+    u = rng.random((*cum.shape[:-1], 1)) * cum[..., -1:]
     return np.minimum((u >= cum).sum(axis=-1), cum.shape[-1] - 1)
 
 
@@ -347,9 +350,12 @@ def check_policy(env: DiscreteSimulator, policy: object, name: str = "policy") -
     S, A = env.n_states, env.n_actions
     if pi.shape != (S, A):
         raise ValueError(f"{name} must have shape (S, A) = {(S, A)}, got {pi.shape}")
-    finite = isinstance(env, FiniteMDP)
-    states = env.state_labels if finite else range(S)
-    actions = env.action_labels if finite else range(A)
+    states: Sequence[Hashable]
+    actions: Sequence[Hashable]
+    if isinstance(env, FiniteMDP):
+        states, actions, live = env.state_labels, env.action_labels, ~env.terminal
+    else:
+        states, actions, live = range(S), range(A), np.ones(S, bool)
     bad = np.argwhere(~np.isfinite(pi) | (pi < 0))
     if bad.size:
         s, a = bad[0]
@@ -365,10 +371,9 @@ def check_policy(env: DiscreteSimulator, policy: object, name: str = "policy") -
             f"probability {pi[s, a]:g}"
         )
     totals = pi.sum(axis=1)
-    live = ~env.terminal if finite else np.ones(S, bool)
-    bad = np.flatnonzero(live & (np.abs(totals - 1) > PROB_TOL))
-    if bad.size:
-        s = bad[0]
+    unnormalised = np.flatnonzero(live & (np.abs(totals - 1) > PROB_TOL))
+    if unnormalised.size:
+        s = unnormalised[0]
         raise ValueError(
             f"{name}: probabilities in state {states[s]!r} sum to {totals[s]:.12g}, not 1"
         )

@@ -48,6 +48,7 @@ class Result:
     """
 
     def __post_init__(self) -> None:
+        """Replace every array field (and every array in a tuple field) by a read-only view."""
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
             if isinstance(value, np.ndarray):
@@ -67,6 +68,7 @@ class Result:
         return ""
 
     def __repr__(self) -> str:
+        """``Name(method: summary)``, the one repr style of the results."""
         method = getattr(self, "method", "")
         return f"{type(self).__name__}({method}: {self.summary()})"
 
@@ -365,8 +367,12 @@ class MCPredictionResult(PredictionResult):
         """
         if self.params.get("alpha") is not None:
             alpha = self.params["alpha"]
-            raise ValueError(f"pooled() combines sample averages; this result used a constant "
-                             f"alpha={alpha:g}, whose estimates do not pool")  # fmt: skip
+            raise ValueError(
+                f"pooled() combines sample averages; this result used a constant "
+                f"alpha={alpha:g}, whose estimates do not pool"
+            )
+        if self.weights is None:
+            raise ValueError("pooled() weighs each run's estimates; this result has no weights")
         V, w = np.atleast_2d(self.V), np.atleast_2d(self.weights)
         total = w.sum(axis=0)
         mean = np.divide((w * V).sum(axis=0), total, out=V.mean(axis=0), where=total > 0)

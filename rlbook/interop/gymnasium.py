@@ -36,6 +36,26 @@ def transitions_to_outcomes(
     state that can be reached from a start state (through non-terminal states) enters a
     terminal state with ``done`` false; states that no episode reaches (Taxi has some) are not
     held to that.
+
+    Parameters
+    ----------
+    table : mapping
+        The toy-text table, with states ``0 .. S - 1``.
+    n_actions : int or None
+        A; by default one more than the largest action in ``table``.
+    initial : array of shape (S,), optional
+        The start distribution, whose support decides which states must be consistent; all
+        states when None.
+
+    Returns
+    -------
+    arrays : tuple
+        ``(S, A, indptr, next_state, prob, reward)``, the positional arguments of
+        :meth:`rlbook.FiniteMDP.from_outcomes`.
+    terminal : ndarray of bool, shape (S,)
+        The states entered with ``done`` true.
+    allowed : ndarray of bool, shape (S, A)
+        The pairs with at least one outcome.
     """
     if not isinstance(table, Mapping):
         raise TypeError(f"expected a mapping {{s: {{a: [(p, s', r, done)]}}}}, got {type(table)}")
@@ -67,8 +87,11 @@ def transitions_to_outcomes(
     live = p > 0
     terminal = np.zeros(S, bool)
     terminal[s_next[done & live]] = True
-    source_live = live & ~terminal[pair // A] & _reachable(pair // A, s_next, live, terminal,
-                                                           initial)[pair // A]
+    source_live = (
+        live
+        & ~terminal[pair // A]
+        & _reachable(pair // A, s_next, live, terminal, initial)[pair // A]
+    )
     clash = np.flatnonzero(source_live & terminal[s_next] & ~done)
     if clash.size:
         k = clash[0]
@@ -83,13 +106,16 @@ def transitions_to_outcomes(
     return (S, A, indptr, s_next, p, r), terminal, allowed
 
 
-def _reachable(source, target, live, terminal, initial) -> np.ndarray:
+def _reachable(
+    source: np.ndarray, target: np.ndarray, live: np.ndarray, terminal: np.ndarray, initial: Any
+) -> np.ndarray:
     """States reachable from the support of ``initial`` (all states when it is None)."""
     if initial is None:
         return np.ones(terminal.size, bool)
     edges = live & ~terminal[source]
     starts = np.flatnonzero(np.asarray(initial, dtype=float) > 0)
     return reachable(terminal.size, source[edges], target[edges], starts)
+
 
 def _grid_layout(env: Any, S: int) -> dict:
     shape = None
@@ -105,7 +131,26 @@ def _grid_layout(env: Any, S: int) -> dict:
 
 
 def from_gymnasium(cls: type[FiniteMDP], env: Any, *, gamma: float, **labels: Any) -> FiniteMDP:
-    """See :meth:`rlbook.FiniteMDP.from_gymnasium`."""
+    """Read the ``P`` table of a gymnasium environment: :meth:`rlbook.FiniteMDP.from_gymnasium`.
+
+    ``cls`` is the class to build (:class:`rlbook.FiniteMDP`, passed in by its classmethod).
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        An environment whose unwrapped form has a toy-text table ``P``.
+    gamma : float
+        Discount factor in [0, 1].
+    **labels
+        ``state_labels``, ``action_labels``, ``grid_shape``, ``grid_cells`` or ``name``,
+        overriding what is read from ``env``.
+
+    Returns
+    -------
+    FiniteMDP
+        Named after the environment's class, with its grid layout and action labels when
+        it has them.
+    """
     unwrapped = getattr(env, "unwrapped", env)
     table = getattr(unwrapped, "P", None)
     if not isinstance(table, Mapping):
@@ -143,7 +188,8 @@ class FiniteMDPEnv(gym.Env):
     reward, so that generic agents and ``gymnasium.utils.env_checker`` can step any action.
     """
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    # gymnasium.Env declares metadata as a dict attribute (not a ClassVar): override it as one.
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}  # noqa: RUF012
 
     def __init__(self, mdp: FiniteMDP, render_mode: str | None = None):
         if render_mode not in (None, "ansi"):
@@ -168,23 +214,65 @@ class FiniteMDPEnv(gym.Env):
             table: dict = {s: {a: [] for a in range(A)} for s in range(mdp.n_states)}
             done = mdp.terminal[mdp.next_state].tolist()
             outcomes = zip(
-                mdp.pair.tolist(), mdp.prob.tolist(), mdp.next_state.tolist(),
-                mdp.reward.tolist(), done, strict=True,
-            )  # fmt: skip
+                mdp.pair.tolist(),
+                mdp.prob.tolist(),
+                mdp.next_state.tolist(),
+                mdp.reward.tolist(),
+                done,
+                strict=True,
+            )
             for i, p, s2, r, d in outcomes:
                 table[i // A][i % A].append((p, s2, r, d))
             self._P = table
         return self._P
 
-    def _info(self) -> dict:
+    def _info(self) -> dict[str, Any]:
         return {"action_mask": self.mdp.allowed[self.s].astype(np.int8), "prob": 1.0}
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[int, dict[str, Any]]:
+        """Start an episode in a state drawn from the MDP's ``initial``.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Reseeds the environment's generator (gymnasium's rule).
+        options : dict, optional
+            Unused.
+
+        Returns
+        -------
+        observation : int
+            The start state.
+        info : dict
+            ``action_mask`` (A(s) as int8) and ``prob``.
+        """
         super().reset(seed=seed)
         self.s = int(self.mdp.reset(self.np_random))
         return self.s, self._info()
 
-    def step(self, action: Any):
+    def step(self, action: Any) -> tuple[int, float, bool, bool, dict[str, Any]]:
+        """Sample one step of the MDP; an action outside A(s) is a no-op with zero reward.
+
+        Parameters
+        ----------
+        action : int
+            An action index ``0 .. A - 1``.
+
+        Returns
+        -------
+        observation : int
+            The next state.
+        reward : float
+            The reward of the step.
+        terminated : bool
+            Whether the next state is terminal.
+        truncated : bool
+            Always False: the MDP sets no time limit.
+        info : dict
+            ``action_mask`` (A(s') as int8) and ``prob``.
+        """
         a = int(action)
         if not self.mdp.allowed[self.s, a]:
             return self.s, 0.0, False, False, self._info()
@@ -193,6 +281,13 @@ class FiniteMDPEnv(gym.Env):
         return self.s, float(r), bool(terminated), False, self._info()
 
     def render(self) -> str | None:
+        """The current state's label as text for ``render_mode="ansi"``.
+
+        Returns
+        -------
+        str or None
+            One line, ``state <label>`` (the label's repr), or None without a render mode.
+        """
         if self.render_mode == "ansi":
             return f"state {self.mdp.state_labels[self.s]!r}\n"
         return None
@@ -309,7 +404,10 @@ class GymDiscrete(_GymCopies):
 
     def __init__(self, env: gym.Env):
         super().__init__(env)
-        self.n_states = int(env.observation_space.n)  # type: ignore[attr-defined]
+        space = env.observation_space
+        if not isinstance(space, gym.spaces.Discrete):
+            raise TypeError(f"GymDiscrete needs a Discrete observation space, got {space}")
+        self.n_states = int(space.n)
         self.allowed = np.ones((self.n_states, self.n_actions), bool)
         self.state_labels = tuple(range(self.n_states))
         self.action_labels = tuple(range(self.n_actions))
