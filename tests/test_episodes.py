@@ -26,7 +26,7 @@ def play(env, policy_fn, *, episodes, runs, max_steps=None, seed=0):
 def test_every_run_plays_its_episodes_and_records_returns():
     mdp = rl.envs.make("random-walk")  # start in 3, 'right' reaches 6 in three steps, reward 1
     right = mdp.action_labels.index("right")
-    sim, seen = play(mdp, lambda s: np.full(s.shape, right), episodes=4, runs=5)
+    sim, _ = play(mdp, lambda s: np.full(s.shape, right), episodes=4, runs=5)
     assert np.all(sim.lengths == 3) and np.all(sim.returns == 1.0)
     assert sim.steps == 12 and not sim.truncated.any()
     assert np.all(sim.episode == 4)

@@ -1,6 +1,8 @@
 """Monte Carlo methods (chapter 5): convergence to the exact values of DP, the book's
 blackjack results, importance sampling, and an independent recount of every average."""
 
+import contextlib
+
 import numpy as np
 import pytest
 
@@ -312,10 +314,9 @@ def test_off_policy_control_learns_the_optimal_policy_of_small_mdps():
     result = rl.mc.off_policy_control(grid, episodes=300, initial=-1000.0, runs=20, rng=0)
     optimal = 0
     for pi in result.policy:
-        try:
+        # a ValueError: the greedy policy loops (a stale estimate the target never revisits)
+        with contextlib.suppress(ValueError):
             optimal += np.allclose(rl.dp.exact_policy_evaluation(grid, pi).V, v_star)
-        except ValueError:  # the greedy policy loops (a stale estimate the target never revisits)
-            pass
     assert optimal >= 17
 
 

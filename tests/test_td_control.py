@@ -126,24 +126,16 @@ def test_n_step_sarsa_with_n_1_is_sarsa(name):
 @pytest.mark.parametrize("name", EQUIVALENCE_ENVS)
 def test_the_trace_update_at_lam_0_is_one_step_sarsa(name):
     env = rl.envs.make(name)
-    s_ = _learn.setup(env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40)
     sarsa = rl.td.sarsa(
         env, episodes=60, alpha=0.5, epsilon=0.1, lam=0.0, runs=7, rng=3, max_steps=40
     )
     for trace in TRACES:
-        Q, sim = td_control._sarsa(
-            s_
-            if trace == "replacing"
-            else _learn.setup(env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40),
-            alpha=0.5,
-            epsilon=0.1,
-            lam=0.0,
-            trace=trace,
-            initial=0.0,
-            traces=True,
+        setup = _learn.setup(env, episodes=60, runs=7, rng=3, gamma=None, max_steps=40)
+        Q, loop = td_control._sarsa(
+            setup, alpha=0.5, epsilon=0.1, lam=0.0, trace=trace, initial=0.0, traces=True
         )
         np.testing.assert_array_equal(Q, sarsa.Q)
-        np.testing.assert_array_equal(sim.lengths, sarsa.lengths)
+        np.testing.assert_array_equal(loop.lengths, sarsa.lengths)
 
 
 @pytest.mark.parametrize("name", EQUIVALENCE_ENVS)

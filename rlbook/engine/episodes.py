@@ -15,14 +15,15 @@ environment (copies of it, :func:`rlbook.interop.gymnasium.gym_batch`).
 
 A learning loop reads like the boxed pseudocode::
 
-    sim = Episodes(mdp, episodes=500, runs=100, max_steps=10_000, rng=rng)
-    a = choose(Q, sim.s)
-    while sim.running:
-        t = sim.step(a)                           # t.s, t.a, t.r, t.s_next, t.terminated, ...
-        a_next = choose(Q, t.s_next)
-        delta = t.r + gamma * ~t.terminated * Q[sim.run, t.s_next, a_next] - Q[sim.run, t.s, t.a]
-        Q[sim.run, t.s, t.a] += alpha * delta * t.active
-        a = np.where(t.done, choose(Q, sim.s), a_next)   # runs that ended start anew
+    loop = Episodes(mdp, episodes=500, runs=100, max_steps=10_000, rng=rng)
+    a = choose(Q, loop.s)
+    while loop.running:
+        step = loop.step(a)              # step.s, step.a, step.r, step.s_next, step.terminated, ...
+        a_next = choose(Q, step.s_next)
+        target = step.r + gamma * ~step.terminated * Q[loop.run, step.s_next, a_next]
+        delta = target - Q[loop.run, step.s, step.a]
+        Q[loop.run, step.s, step.a] += alpha * delta * step.active
+        a = np.where(step.done, choose(Q, loop.s), a_next)   # runs that ended start anew
 
 Termination is a mask (``~terminated``), never a branch. An episode that reaches
 ``max_steps`` is *truncated*: it ends (``done``) but is not terminal, so TD targets still
@@ -110,7 +111,7 @@ class Episodes:
     s : ndarray of int, shape (runs,)
         The state each run acts from now (a fresh start state after an episode ended).
     run : ndarray of int
-        ``arange(runs)``, for indexing per-run tables: ``Q[sim.run, s, a]``.
+        ``arange(runs)``, for indexing per-run tables: ``Q[loop.run, s, a]``.
     returns : ndarray, shape (runs, episodes)
         Undiscounted sum of rewards of each finished episode (NaN until it finishes).
     lengths : ndarray of int, shape (runs, episodes)

@@ -84,7 +84,7 @@ class EpisodeBuffer:
 
         Parameters
         ----------
-        t : Transition
+        step : Transition
             The lockstep step just taken.
         **extra
             One (runs,) array per name given at construction.
@@ -103,7 +103,7 @@ class EpisodeBuffer:
 
         Parameters
         ----------
-        t : Transition
+        step : Transition
             The step just written.
 
         Returns
@@ -168,13 +168,13 @@ class History:
             self.array[:, 0] = values[:, states]
 
     def write(self, values: np.ndarray, step: Transition) -> None:
-        """Record ``values`` of the runs whose episode ended on step ``t``.
+        """Record ``values`` of the runs whose episode ended on ``step``.
 
         Parameters
         ----------
         values : ndarray, shape (runs, S)
             The estimates after this step's updates.
-        t : Transition
+        step : Transition
             The step; its ``done`` and ``episode`` say which rows to write.
         """
         if self.states is None:

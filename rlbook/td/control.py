@@ -3,7 +3,7 @@
 Sections 6.4-6.7 and 12.7. Every method plays ``episodes`` episodes in each of ``runs``
 independent runs, all in lockstep (:class:`rlbook.engine.episodes.Episodes`), with one Q table per
 run (``Q[run, s, a]``). The update rule of each method is the few lines inside its loop;
-termination is the mask ``~t.terminated`` in the target, never a branch, and a truncated
+termination is the mask ``~step.terminated`` in the target, never a branch, and a truncated
 episode (``max_steps``) still bootstraps from its last state. Greedy ties are broken at
 random.
 
@@ -12,6 +12,7 @@ These functions are re-exported by :mod:`rlbook.td`; use them as ``rl.td.sarsa``
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,9 @@ from rlbook.policy import greedy_action
 from rlbook.results import ControlResult, DoubleQResult
 
 __all__ = ["TRACES", "DoubleQResult", "double_q_learning", "expected_sarsa", "q_learning", "sarsa"]
+
+#: The value of S' under a target policy: ``backup(Q(S', .), A(S'), epsilon) -> (runs,)``.
+Backup = Callable[[np.ndarray, np.ndarray | None, np.ndarray | float], np.ndarray]
 
 
 # ---------------------------------------------------------------------- Sarsa
@@ -123,8 +127,11 @@ def _sarsa(
     initial: Any,
     traces: bool,
 ) -> tuple[np.ndarray, Episodes]:
-    """The loop of :func:`sarsa`; ``traces`` (lam > 0 in the public function) selects the
-    update with eligibility traces, which at lam = 0 gives one-step Sarsa's numbers."""
+    """The loop of :func:`sarsa`, with eligibility traces when ``traces`` is True.
+
+    ``traces`` is lam > 0 in the public function; the update with traces at lam = 0 gives
+    one-step Sarsa's numbers.
+    """
     env, gamma, rng = setup.env, setup.gamma, setup.rng
     Q0 = _learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs)
     Q = TracedTable(Q0) if traces else Table(Q0)
@@ -138,7 +145,7 @@ def _sarsa(
         target = R + gamma * ~step.terminated * q_next  # Q(S', .) = 0 if S' is terminal
         delta = target - Q.get(S, A)
         delta *= step.active  # runs that have played all their episodes learn nothing
-        if traces:
+        if isinstance(Q, TracedTable):  # traces
             Q.decay(gamma * lam)  # z <- gamma lam z
             Q.visit(S, A, trace, alpha)  # z(S, A) <- bump(z(S, A)): engine.traces.bump
             Q.update(alpha * delta)  # Q <- Q + alpha delta z, for every pair
@@ -151,10 +158,24 @@ def _sarsa(
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
 def _off_policy_control(
-    env, backup, name, *, episodes, alpha, epsilon, gamma, initial, max_steps, runs, rng, progress
+    env: Any,
+    backup: Backup,
+    name: str,
+    *,
+    episodes: int,
+    alpha: float,
+    epsilon: Epsilon,
+    gamma: float | None,
+    initial: float | np.ndarray,
+    max_steps: int | None,
+    runs: int | None,
+    rng: RNGLike,
+    progress: bool,
 ) -> ControlResult:
-    """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up
-    ``backup(Q(S', .), A(S'), epsilon) -> (runs,)``, the value of S' under the target policy."""
+    """The loop shared by Q-learning and Expected Sarsa: behave epsilon-greedily, back up S'.
+
+    ``backup(Q(S', .), A(S'), epsilon) -> (runs,)`` is the value of S' under the target policy.
+    """
     setup = _learn.setup(
         env,
         episodes=episodes,
@@ -182,11 +203,14 @@ def _off_policy_control(
     return _learn.control_result(name, params, Q.table(), loop, setup)
 
 
-def _max_value(q: np.ndarray, mask: np.ndarray | None, epsilon: Any) -> np.ndarray:
+def _max_value(q: np.ndarray, mask: np.ndarray | None, epsilon: np.ndarray | float) -> np.ndarray:
+    """max_a q(a) over A(S'): the value of S' under the greedy target policy (Q-learning)."""
     return _learn.max_value(q, mask)
 
 
-def _expected_value(q: np.ndarray, mask: np.ndarray | None, epsilon: Any) -> np.ndarray:
+def _expected_value(
+    q: np.ndarray, mask: np.ndarray | None, epsilon: np.ndarray | float
+) -> np.ndarray:
     """sum_a pi(a | S') q(a) for the epsilon-greedy pi: (1 - eps) max_a q + eps mean_A(S') q."""
     A = q.shape[1]
     if mask is None:

@@ -4,7 +4,7 @@ Every method evaluates a fixed policy pi, given as an (S, A) array of probabilit
 playing ``episodes`` episodes in each of ``runs`` independent runs, all in lockstep
 (:class:`rlbook.engine.episodes.Episodes`), with one table of state values per run (``V[run, s]``).
 The update rule of each method is the few lines inside its loop. Termination is the mask
-``~t.terminated`` (V(terminal) = 0), never a branch; an episode cut at ``max_steps`` is
+``~step.terminated`` (V(terminal) = 0), never a branch; an episode cut at ``max_steps`` is
 truncated, not terminal, so its last target still bootstraps from V(S_T).
 
 Common random numbers: the only randomness is the policy's action draws and the
@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from rlbook._validation import RNGLike, check_count, check_probability
+from rlbook.engine.episodes import Transition
 from rlbook.engine.learn import check_alpha
 from rlbook.engine.prediction import PredictionLoop, apply_in_order, backward_sum, quiet
 from rlbook.engine.traces import bump, check_trace
@@ -258,14 +259,24 @@ def n_step_prediction(
     return loop.result("n_step_prediction", {"n": n, "alpha": alpha})
 
 
-def _n_step_tail(V, t, S_buf, R_buf, tick, gamma, alpha) -> None:
-    """The pending updates of the runs whose episode ended at this tick, tau = T-n+1 .. T-1:
-    G_{tau:T} = R_{tau+1} + gamma G_{tau+1:T}, G_{T:T} = V(S_T) (0 if terminal)."""
-    ended = np.flatnonzero(t.done)
-    T = t.t[ended] + 1
+def _n_step_tail(
+    V: np.ndarray,
+    step: Transition,
+    S_buf: np.ndarray,
+    R_buf: np.ndarray,
+    tick: int,
+    gamma: float,
+    alpha: float,
+) -> None:
+    """The pending updates of the runs whose episode ended at this tick, tau = T-n+1 .. T-1.
+
+    G_{tau:T} = R_{tau+1} + gamma G_{tau+1:T}, G_{T:T} = V(S_T) (0 if terminal).
+    """
+    ended = np.flatnonzero(step.done)
+    T = step.t[ended] + 1
     width = int(min(S_buf.shape[1] - 1, T.max()))  # the most pending updates of any of them
     slots = (tick - width + 1 + np.arange(width)) % S_buf.shape[1]  # oldest first
-    bootstrap = np.where(t.terminated[ended], 0.0, V[ended, t.s_next[ended]])
+    bootstrap = np.where(step.terminated[ended], 0.0, V[ended, step.s_next[ended]])
     c = R_buf[ended[:, None], slots]
     c[:, -1] += gamma * bootstrap
     G = backward_sum(c, gamma)
@@ -388,8 +399,10 @@ def lambda_return_prediction(
 
 
 class _EpisodeSteps:
-    """S_t, R_{t+1} and S_{t+1} of every step of each run's current episode, (runs, length)
-    arrays that double in length when an episode outgrows them."""
+    """S_t, R_{t+1} and S_{t+1} of every step of each run's current episode.
+
+    They are kept in (runs, length) arrays that double in length when an episode outgrows them.
+    """
 
     KEYS = ("s", "r", "s_next")
 
@@ -399,27 +412,38 @@ class _EpisodeSteps:
             key: np.zeros((runs, 64), float if key == "r" else np.int64) for key in self.KEYS
         }
 
-    def store(self, t: Any) -> None:
-        if t.t.max() >= self.arrays["r"].shape[1]:
+    def store(self, step: Transition) -> None:
+        """Write S_t, R_{t+1} and S_{t+1} of every run at its column t."""
+        if step.t.max() >= self.arrays["r"].shape[1]:
             self.arrays = {
                 key: np.concatenate([b, np.zeros_like(b)], axis=1) for key, b in self.arrays.items()
             }
         for key, b in self.arrays.items():
-            b[self.run, t.t] = getattr(t, key)
+            b[self.run, step.t] = getattr(step, key)
 
     def of(self, runs: np.ndarray, width: int) -> tuple[np.ndarray, ...]:
+        """The first ``width`` steps of the episodes of ``runs``: (S_t, R_{t+1}, S_{t+1})."""
         return tuple(self.arrays[key][runs, :width] for key in self.KEYS)
 
 
-def _lambda_returns(V, steps, t, ended, gamma, lam):
-    """(S_t, G^lambda_t, in-episode mask) of the episodes that ended at ``t``, shape
-    (ended, longest): G^lambda_t = c_t + gamma lam G^lambda_{t+1} with
-    c_t = R_{t+1} + gamma (1 - lam) V(S_{t+1}), and G^lambda_T = V(S_T) folded into c_{T-1}."""
-    T = t.t[ended] + 1
+def _lambda_returns(
+    V: np.ndarray,
+    steps: _EpisodeSteps,
+    step: Transition,
+    ended: np.ndarray,
+    gamma: float,
+    lam: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(S_t, G^lambda_t, in-episode mask) of the episodes that ended at ``step``.
+
+    Each of shape (ended, longest): G^lambda_t = c_t + gamma lam G^lambda_{t+1} with
+    c_t = R_{t+1} + gamma (1 - lam) V(S_{t+1}), and G^lambda_T = V(S_T) folded into c_{T-1}.
+    """
+    T = step.t[ended] + 1
     s, r, s_next = steps.of(ended, int(T.max()))
     in_episode = np.arange(s.shape[1]) < T[:, None]
     last = np.arange(s.shape[1]) == T[:, None] - 1
-    v_next = np.where(last & t.terminated[ended, None], 0.0, V[ended[:, None], s_next])
+    v_next = np.where(last & step.terminated[ended, None], 0.0, V[ended[:, None], s_next])
     c = np.where(in_episode, r + gamma * (1 - lam) * v_next, 0.0)
     c[last] += gamma * lam * v_next[last]
     return s, backward_sum(c, gamma * lam), in_episode
