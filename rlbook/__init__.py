@@ -2,8 +2,10 @@
 
 One finite-MDP data model (:class:`FiniteMDP`) shared by every tabular method, the course's
 environments (:mod:`rlbook.envs`), multi-armed bandits (:mod:`rlbook.bandits`), dynamic
-programming (:mod:`rlbook.dp`), plots
-(:mod:`rlbook.plot`) and the textbook's figures (:mod:`rlbook.figures`).
+programming (:mod:`rlbook.dp`), Monte Carlo (:mod:`rlbook.mc`) and TD methods
+(:mod:`rlbook.td`), their results (:mod:`rlbook.results`), the plain single-run version of
+every boxed algorithm to read (:mod:`rlbook.reference`), plots (:mod:`rlbook.plot`) and the
+textbook's figures (:mod:`rlbook.figures`).
 
 The submodules that need matplotlib (``plot``, ``figures``) are imported on first use, so
 ``import rlbook`` stays quick.
@@ -34,10 +36,12 @@ __all__ = [
     "mc",
     "plot",
     "policy",
+    "reference",
+    "results",
     "td",
 ]
 
-_LAZY = ("bandits", "dp", "figures", "mc", "plot", "td")
+_LAZY = ("bandits", "dp", "figures", "mc", "plot", "reference", "results", "td")
 
 
 def __getattr__(name: str) -> Any:
