@@ -303,6 +303,7 @@ def test_learning_bad_input(capsys, argv, fragment):
     assert fragment in one_error_line(err)
 
 
+@pytest.mark.slow  # every learning method in turn
 def test_every_learning_method_runs_from_the_command_line(capsys):
     from rlbook.cli import catalogue as algorithms
 

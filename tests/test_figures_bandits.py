@@ -6,6 +6,7 @@ hang on the declared seed.
 """
 
 import numpy as np
+import pytest
 
 from rlbook import figures
 
@@ -95,6 +96,7 @@ def test_gradient_figure_shows_figure_2_5():
         assert with_baseline > without + 15, alpha
 
 
+@pytest.mark.slow  # 25 settings of four methods: 15 s
 def test_parameter_study_figure_shows_figure_2_6():
     data = figures.make("bandits-parameter-study", quick=True).data
     best = {}
@@ -123,6 +125,7 @@ def test_softmax_figure_middle_temperatures_beat_both_extremes():
     assert 25 < optimal[0] < 45
 
 
+@pytest.mark.slow  # 10,000 steps: 7 s
 def test_nonstationary_figure_favours_a_constant_step_size():
     data = figures.make("bandits-nonstationary", quick=True).data
     averages, constant = late(data["average_reward"])

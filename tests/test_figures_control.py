@@ -35,6 +35,7 @@ def test_the_control_figures_are_registered_after_the_earlier_chapters():
         assert declared.section and declared.quick and declared.full
 
 
+@pytest.mark.slow  # the module's figures: about a minute
 def test_windy_gridworld_learns_shorter_episodes_near_the_optimum(quick):
     data = quick["td-windy-gridworld"]
     lengths, steps = data["lengths"], data["cumulative_steps"]
@@ -53,6 +54,7 @@ def test_windy_gridworld_learns_shorter_episodes_near_the_optimum(quick):
     assert len(data["path"]) - 1 >= 15 and len(data["king_path"]) - 1 >= 7
 
 
+@pytest.mark.slow  # the module's figures: about a minute
 def test_cliff_walking_sarsa_walks_safe_and_q_learning_the_edge(quick):
     data = quick["td-cliff-walking"]
     sarsa, q = data["returns"][:, -100:].mean(axis=1)
@@ -66,6 +68,7 @@ def test_cliff_walking_sarsa_walks_safe_and_q_learning_the_edge(quick):
     assert len(sarsa_path) > 14 and np.all(sarsa_path[middle, 0] <= 1)  # the safer path
 
 
+@pytest.mark.slow  # the module's figures: about a minute
 def test_interim_and_asymptotic_performance_order_the_methods_as_figure_6_3(quick):
     data = quick["td-interim-asymptotic"]
     sarsa, expected, q = data["interim"]
@@ -77,6 +80,7 @@ def test_interim_and_asymptotic_performance_order_the_methods_as_figure_6_3(quic
     assert asymptotic[1, one] > asymptotic[0, one] + 10  # Sarsa falls off at large alpha
 
 
+@pytest.mark.slow  # the module's figures: about a minute
 def test_maximization_bias_q_learning_goes_left_double_q_does_not(quick):
     q, double = quick["td-maximization-bias"]["percent_left"]
     assert q[:20].max() > 50  # well above the 5% of the optimal epsilon-greedy policy

@@ -89,6 +89,7 @@ def test_batch_updating_figure_shows_figure_6_2(made):
     assert data["td_rms"][0] == pytest.approx(data["mc_rms"][0])
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 def test_nstep_figure_shows_figure_7_2(made):
     result = made("nstep-random-walk")
     data = result.data
@@ -103,12 +104,14 @@ def test_nstep_figure_shows_figure_7_2(made):
     assert result.figure.axes[0].get_ylim()[1] == pytest.approx(0.55)  # the book's y range
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 def test_n_equal_1_is_td_0_in_the_sweeps(made):
     nstep, td_lambda = made("nstep-random-walk").data, made("td-lambda-random-walk").data
     np.testing.assert_array_equal(nstep["alphas"], td_lambda["alphas"])
     np.testing.assert_allclose(nstep["rms"][0], td_lambda["rms"][0], rtol=1e-9)
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 @pytest.mark.parametrize("name", CHAPTER_12[:3])
 def test_intermediate_lambda_beats_td_0(made, name):
     data = made(name).data
@@ -119,6 +122,7 @@ def test_intermediate_lambda_beats_td_0(made, name):
     assert best[-1] > best.min() + 0.1  # lambda = 1 (Monte Carlo) is far from the best
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 def test_accumulating_traces_diverge_where_true_online_does_not(made):
     accumulating, true_online = made("td-lambda-random-walk"), made("true-online-random-walk")
     a, t = accumulating.data, true_online.data
@@ -135,6 +139,7 @@ def test_accumulating_traces_diverge_where_true_online_does_not(made):
         assert result.figure.axes[0].get_ylim()[1] == pytest.approx(0.55)
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 def test_true_online_td_1_ends_its_episodes_where_monte_carlo_does(made):
     # With lambda = 1 the online lambda-return at the end of an episode (h = T) is the
     # sequence of MC updates from the episode's start: the offline lambda-return.
@@ -145,6 +150,7 @@ def test_true_online_td_1_ends_its_episodes_where_monte_carlo_does(made):
     np.testing.assert_allclose(true_online["rms"][-1], offline["rms"][-1], rtol=1e-6)
 
 
+@pytest.mark.slow  # a step-size sweep: 10-20 s
 def test_traces_figure_compares_the_three_traces(made):
     data = made("traces-compared").data
     accumulating, replacing, dutch = data["rms"]
