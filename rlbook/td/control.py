@@ -145,7 +145,7 @@ def _sarsa(
         target = R + gamma * ~step.terminated * q_next  # Q(S', .) = 0 if S' is terminal
         delta = target - Q.get(S, A)
         delta *= step.active  # runs that have played all their episodes learn nothing
-        if isinstance(Q, TracedTable):  # traces
+        if isinstance(Q, TracedTable):  # with eligibility traces (traces, lam > 0)
             Q.decay(gamma * lam)  # z <- gamma lam z
             Q.visit(S, A, trace, alpha)  # z(S, A) <- bump(z(S, A)): engine.traces.bump
             Q.update(alpha * delta)  # Q <- Q + alpha delta z, for every pair
