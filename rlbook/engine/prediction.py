@@ -14,6 +14,7 @@ import numpy as np
 
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
+from rlbook.engine.episodes import Transition
 from rlbook.policy import check_policy
 from rlbook.results import PredictionResult
 
@@ -85,13 +86,13 @@ class PredictionLoop:
             self.V[:, np.asarray(terminal, dtype=bool)] = 0.0
         self.history = np.empty((self.setup.runs, self.setup.episodes + 1, self.env.n_states))
         self.history[:, 0] = self.V
-        self.sim = self.setup.episodes_loop()
-        self.run = self.sim.run
+        self.lockstep = self.setup.episodes_loop()
+        self.run = self.lockstep.run
 
     @property
     def running(self) -> bool:
         """Whether any run has episodes left to play."""
-        return self.sim.running
+        return self.lockstep.running
 
     def step(self) -> Any:
         """Draw A ~ pi(. | S) in every run and take one lockstep step.
@@ -101,18 +102,20 @@ class PredictionLoop:
         Transition
             The step of every run (see :class:`rlbook.engine.episodes.Transition`).
         """
-        return self.sim.step(_learn.policy_actions(self.policy, self.sim.s, self.setup.rng))
+        return self.lockstep.step(
+            _learn.policy_actions(self.policy, self.lockstep.s, self.setup.rng)
+        )
 
-    def record(self, t: Any) -> None:
-        """Write ``V`` into ``history`` for the runs whose episode ended at step ``t``.
+    def record(self, step: Transition) -> None:
+        """Write ``V`` into ``history`` for the runs whose episode ended at ``step``.
 
         Parameters
         ----------
-        t : Transition
+        step : Transition
             The step just taken and learned from.
         """
-        if t.done.any():
-            self.history[self.run[t.done], t.episode[t.done] + 1] = self.V[t.done]
+        if step.done.any():
+            self.history[self.run[step.done], step.episode[step.done] + 1] = self.V[step.done]
 
     def result(self, method: str, params: dict) -> PredictionResult:
         """Package the estimates and the loop's records.
@@ -129,7 +132,9 @@ class PredictionLoop:
         PredictionResult
         """
         params = {**params, "gamma": self.gamma}
-        return _learn.prediction_result(method, params, self.V, self.history, self.sim, self.setup)
+        return _learn.prediction_result(
+            method, params, self.V, self.history, self.lockstep, self.setup
+        )
 
 
 def quiet() -> np.errstate:

@@ -479,11 +479,12 @@ def n_step_sarsa(
                     A.append(epsilon_greedy(Q[s_next], mdp.allowed[s_next], epsilon, rng))
             tau = t - n + 1
             if tau >= 0:
-                G = sum(gamma ** (i - tau - 1) * R[i] for i in range(tau + 1, min(tau + n, T) + 1))
+                end = int(min(tau + n, T))  # T is infinite until the episode ends
+                G = sum(gamma ** (i - tau - 1) * R[i] for i in range(tau + 1, end + 1))
                 if tau + n < T:
                     G += gamma**n * Q[S[tau + n], A[tau + n]]
                 elif truncated:
-                    G += gamma ** (T - tau) * Q[S[T], A[T]]
+                    G += gamma ** (T - tau) * Q[S[int(T)], A[int(T)]]
                 Q[S[tau], A[tau]] += alpha * (G - Q[S[tau], A[tau]])
             if tau == T - 1:
                 break

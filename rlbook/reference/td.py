@@ -25,7 +25,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..mdp import FiniteMDP
+from rlbook.mdp import FiniteMDP
 
 Episode = tuple[np.ndarray, np.ndarray]
 RNG = None | int | np.random.Generator
@@ -77,7 +77,13 @@ def run_episode(
     return np.array(S), np.array(R)
 
 
-def _episodes(mdp, pi, episodes, max_steps, rng) -> list[Episode]:
+def _episodes(
+    mdp: FiniteMDP,
+    pi: np.ndarray,
+    episodes: int | Sequence[Episode],
+    max_steps: int,
+    rng: RNG,
+) -> list[Episode]:
     """``episodes`` as given when it is a list of (S, R), else that many played with ``rng``."""
     if isinstance(episodes, (int, np.integer)):
         rng = np.random.default_rng(rng)
@@ -101,7 +107,9 @@ def td0(
     max_steps: int = 100_000,
     rng: RNG = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Tabular TD(0) for estimating v_pi (section 6.1). At every step of every episode::
+    """Tabular TD(0) for estimating v_pi (section 6.1).
+
+    At every step of every episode::
 
         V(S) <- V(S) + alpha [R + gamma V(S') - V(S)]
 
@@ -162,7 +170,9 @@ def n_step_td(
     max_steps: int = 100_000,
     rng: RNG = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """n-step TD for estimating v_pi (section 7.1). At time t, for tau = t - n + 1 >= 0::
+    """n-step TD for estimating v_pi (section 7.1).
+
+    At time t, for tau = t - n + 1 >= 0::
 
         G <- sum_{i = tau+1}^{min(tau+n, T)} gamma^(i-tau-1) R_i
         if tau + n < T:  G <- G + gamma^n V(S_{tau+n})
@@ -372,8 +382,12 @@ def true_online_td_lambda(
     return V, np.array(history)
 
 
-def n_step_return(R: np.ndarray, v: Sequence[float], t: int, n: int, gamma: float) -> float:
-    """The n-step return (eq. 7.1)::
+def n_step_return(
+    R: np.ndarray, v: np.ndarray | Sequence[float], t: int, n: int, gamma: float
+) -> float:
+    """The n-step return (eq. 7.1).
+
+    ::
 
         G_{t:t+n} = R_{t+1} + gamma R_{t+2} + ... + gamma^(n-1) R_{t+n} + gamma^n v_{t+n}
 
@@ -399,9 +413,11 @@ def n_step_return(R: np.ndarray, v: Sequence[float], t: int, n: int, gamma: floa
 
 
 def truncated_lambda_return(
-    R: np.ndarray, v: Sequence[float], t: int, h: int, lam: float, gamma: float
+    R: np.ndarray, v: np.ndarray | Sequence[float], t: int, h: int, lam: float, gamma: float
 ) -> float:
-    """The truncated lambda-return (eq. 12.9), the weighted average of n-step returns::
+    """The truncated lambda-return (eq. 12.9), the weighted average of n-step returns.
+
+    ::
 
         G^lambda_{t:h} = (1 - lam) sum_{n=1}^{h-t-1} lam^(n-1) G_{t:t+n} + lam^(h-t-1) G_{t:h}
 
