@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mdp import FiniteMDP
+from rlbook.mdp import FiniteMDP
 
 #: Cap on an episode's length when none is given (``rlbook.episodes.DEFAULT_MAX_STEPS``).
 MAX_STEPS = 100_000
