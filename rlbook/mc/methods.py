@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from rlbook import policy as _policy
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
 from rlbook.engine.episodes import Episodes
@@ -162,6 +163,7 @@ def _greedy_target_returns(
 
 
 # ---------------------------------------------------------------------- prediction
+@shared_docs
 def prediction(
     env: Any,
     policy: np.ndarray,
@@ -193,15 +195,13 @@ def prediction(
         The environment; episodes must end (at a terminal state or at ``max_steps``).
     policy : array, shape (S, A)
         The policy pi(a | s) evaluated.
-    episodes : int
-        Episodes per run.
+    {episodes}
     first_visit : bool
         Average the returns after the first visit of a state in each episode (True) or
         after every visit (False).
     alpha : float, optional
         Constant step size in (0, 1] (constant-alpha MC); sample averages by default.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial estimates (sample averages replace them at a state's first return); V is 0
         at terminal states.
@@ -211,12 +211,9 @@ def prediction(
         that is over ``HISTORY_LIMIT`` numbers, then nothing.
     max_steps : int, optional
         Cap on an episode's length (100,000 by default); a cut episode is not learned from.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -260,6 +257,7 @@ def prediction(
     return _result("prediction", params, V, N, record, loop, setup)
 
 
+@shared_docs
 def off_policy_prediction(
     env: Any,
     target: np.ndarray,
@@ -296,14 +294,12 @@ def off_policy_prediction(
         The target policy pi(a | s) whose values are estimated.
     behavior : array, shape (S, A)
         The behaviour policy b(a | s) that plays; it must cover pi: pi(a|s) > 0 => b(a|s) > 0.
-    episodes : int
-        Episodes per run.
+    {episodes}
     weighted : bool
         Weighted importance sampling (True) or ordinary importance sampling (False).
     first_visit : bool
         Use the first visit of a state in each episode (True) or every visit (False).
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial estimates, kept until a state's first return; V is 0 at terminal states.
     history : bool, sequence of state labels, or None
@@ -312,12 +308,9 @@ def off_policy_prediction(
         that is over ``HISTORY_LIMIT`` numbers, then nothing.
     max_steps : int, optional
         Cap on an episode's length (100,000 by default); a cut episode is not learned from.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -402,6 +395,7 @@ def _first_visit_control(
     return loop
 
 
+@shared_docs
 def exploring_starts(
     env: Any,
     *,
@@ -430,23 +424,18 @@ def exploring_starts(
     ----------
     env : FiniteMDP
         The environment (exploring starts set its start distribution).
-    episodes : int
-        Episodes per run.
+    {episodes}
     starts : sequence of state labels, optional
         The states an episode may start in, uniformly; every non-terminal state by default
         (for blackjack the book's 200 decision states leave out the ``("natural", d)`` ones).
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values (sample averages replace them at the first return).
     max_steps : int, optional
         Cap on an episode's length (100,000 by default); a cut episode is not learned from.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -483,6 +472,7 @@ def exploring_starts(
     return _learn.control_result("exploring_starts", params, Q, loop, setup)
 
 
+@shared_docs
 def on_policy_control(
     env: Any,
     *,
@@ -508,22 +498,17 @@ def on_policy_control(
     ----------
     env : FiniteMDP, batched simulator or gymnasium.Env
         The environment; episodes must end (at a terminal state or at ``max_steps``).
-    episodes : int
-        Episodes per run.
+    {episodes}
     epsilon : float or callable
         Exploration rate in [0, 1], or a schedule ``epsilon(episode) -> rate``.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values (sample averages replace them at the first return).
     max_steps : int, optional
         Cap on an episode's length (100,000 by default); a cut episode is not learned from.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -561,6 +546,7 @@ def on_policy_control(
     return _learn.control_result("on_policy_control", params, Q, loop, setup)
 
 
+@shared_docs
 def off_policy_control(
     env: Any,
     *,
@@ -597,26 +583,21 @@ def off_policy_control(
     ----------
     env : FiniteMDP, batched simulator or gymnasium.Env
         The environment; episodes must end (at a terminal state or at ``max_steps``).
-    episodes : int
-        Episodes per run.
+    {episodes}
     behavior : array of shape (S, A), optional
         A fixed behaviour b(a | s), positive on every allowed action; uniform over A(s) by
         default.
     epsilon : float or callable, optional
         Instead of a fixed b: behave epsilon-greedily around the current target pi (an
         epsilon-soft b that changes between episodes), epsilon in (0, 1] or a schedule.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values.
     max_steps : int, optional
         Cap on an episode's length (100,000 by default); a cut episode is not learned from.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from rlbook import policy as _policy
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike
 from rlbook.engine import learn as _learn
 from rlbook.engine.learn import Table
@@ -22,6 +23,7 @@ from rlbook.results import ActorCriticResult
 __all__ = ["ActorCriticResult", "actor_critic"]
 
 
+@shared_docs
 def actor_critic(
     env: Any,
     *,
@@ -50,26 +52,19 @@ def actor_critic(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha_theta : float
         The actor's step size alpha^theta, in (0, 1].
     alpha_w : float
         The critic's step size alpha^w, in (0, 1].
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values of the critic.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike, check_count, check_positive, unknown_name
 from rlbook.engine.learn import check_alpha
 from rlbook.engine.prediction import PredictionLoop, quiet
@@ -26,6 +27,7 @@ from rlbook.results import BatchPredictionResult
 BATCH_METHODS = ("mc", "td")
 
 
+@shared_docs
 def batch_prediction(
     env: Any,
     policy: Any,
@@ -65,8 +67,7 @@ def batch_prediction(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
+    {env}
     policy : array, shape (S, A)
         The policy pi(a | s) to evaluate.
     episodes : int
@@ -79,18 +80,13 @@ def batch_prediction(
         The sweeps stop when no value changes by ``tol`` or more in a sweep.
     max_sweeps : int
         Cap on the number of sweeps after one episode.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values (unvisited states keep them); V is 0 at terminal states.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same episodes, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng_episodes}
+    {progress}
 
     Returns
     -------

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike, check_probability
 from rlbook.engine import learn as _learn
 from rlbook.engine.episodes import Episodes
@@ -32,6 +33,7 @@ Backup = Callable[[np.ndarray, np.ndarray | None, np.ndarray | float], np.ndarra
 
 
 # ---------------------------------------------------------------------- Sarsa
+@shared_docs
 def sarsa(
     env: Any,
     *,
@@ -62,10 +64,8 @@ def sarsa(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
@@ -74,18 +74,13 @@ def sarsa(
         Trace decay lambda in [0, 1]; 0 is one-step Sarsa.
     trace : {"accumulating", "replacing", "dutch"}
         The kind of eligibility trace (used when lam > 0).
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values (optimistic values encourage exploration).
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -220,6 +215,7 @@ def _expected_value(
     return (1.0 - epsilon) * _learn.max_value(q, mask) + epsilon * mean
 
 
+@shared_docs
 def q_learning(
     env: Any,
     *,
@@ -241,26 +237,19 @@ def q_learning(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
         Exploration rate of the behaviour policy in [0, 1], or a schedule of the episode.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -283,6 +272,7 @@ def q_learning(
     )
 
 
+@shared_docs
 def expected_sarsa(
     env: Any,
     *,
@@ -302,26 +292,19 @@ def expected_sarsa(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
         Exploration rate in [0, 1] of the behaviour and target policy, or a schedule.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -347,6 +330,7 @@ def expected_sarsa(
 # ---------------------------------------------------------------------- Double Q-learning
 
 
+@shared_docs
 def double_q_learning(
     env: Any,
     *,
@@ -372,26 +356,19 @@ def double_q_learning(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
         Exploration rate of the behaviour policy in [0, 1], or a schedule of the episode.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values of both tables.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike, check_count, check_probability
 from rlbook.engine import learn as _learn
 from rlbook.engine.episodes import Transition
@@ -50,6 +51,7 @@ class _Window:
         return self.x.reshape(-1).take(self.base(runs)[:, None] + columns)
 
 
+@shared_docs
 def n_step_sarsa(
     env: Any,
     *,
@@ -83,28 +85,21 @@ def n_step_sarsa(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     n : int
         The number of steps of the return, >= 1 (1 is Sarsa).
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
         Exploration rate in [0, 1], or a schedule ``epsilon(episode) -> rate``.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------
@@ -189,6 +184,7 @@ def _finish_episodes(
 
 
 # ---------------------------------------------------------------------- Watkins's Q(lambda)
+@shared_docs
 def q_lambda(
     env: Any,
     *,
@@ -222,10 +218,8 @@ def q_lambda(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
-    episodes : int
-        Episodes per run.
+    {env}
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     epsilon : float or callable
@@ -234,18 +228,13 @@ def q_lambda(
         Trace decay lambda in [0, 1]; 0 is Q-learning.
     trace : {"replacing", "accumulating", "dutch"}
         The kind of eligibility trace.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S, A)
         Initial action values.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same result, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng}
+    {progress}
 
     Returns
     -------

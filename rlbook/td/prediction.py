@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike, check_count, check_probability
 from rlbook.engine.episodes import Transition
 from rlbook.engine.learn import check_alpha
@@ -40,6 +41,7 @@ def _visit(z: np.ndarray, run: np.ndarray, s: np.ndarray, trace: str, alpha: flo
     z[run, s] = bump(z[run, s], trace, alpha)
 
 
+@shared_docs
 def prediction(
     env: Any,
     policy: Any,
@@ -78,12 +80,10 @@ def prediction(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
+    {env}
     policy : array, shape (S, A)
         The policy pi(a | s) to evaluate.
-    episodes : int
-        Episodes per run.
+    {episodes}
     alpha : float
         Step size, in (0, 1].
     lam : float
@@ -92,18 +92,13 @@ def prediction(
         The kind of eligibility trace (used when lam > 0).
     offline : bool
         Apply each episode's summed increments at its end instead of at every step.
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values; V is 0 at terminal states.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same episodes, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng_episodes}
+    {progress}
 
     Returns
     -------
@@ -156,6 +151,7 @@ def prediction(
     return loop.result("prediction", params)
 
 
+@shared_docs
 def n_step_prediction(
     env: Any,
     policy: Any,
@@ -188,28 +184,21 @@ def n_step_prediction(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
+    {env}
     policy : array, shape (S, A)
         The policy pi(a | s) to evaluate.
-    episodes : int
-        Episodes per run.
+    {episodes}
     n : int
         The number of steps of the return, >= 1.
     alpha : float
         Step size, in (0, 1].
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values; V is 0 at terminal states.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same episodes, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng_episodes}
+    {progress}
 
     Returns
     -------
@@ -284,6 +273,7 @@ def _n_step_tail(
     apply_in_order(V, ended[row], S_buf[ended[row], slots[col]], G[row, col], alpha)
 
 
+@shared_docs
 def lambda_return_prediction(
     env: Any,
     policy: Any,
@@ -323,30 +313,23 @@ def lambda_return_prediction(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
+    {env}
     policy : array, shape (S, A)
         The policy pi(a | s) to evaluate.
-    episodes : int
-        Episodes per run.
+    {episodes}
     lam : float
         The lambda of the lambda-return, in [0, 1].
     alpha : float
         Step size, in (0, 1].
     summed : bool
         Compute every update from the V of the episode's start and add them (offline TD(lambda)).
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values; V is 0 at terminal states.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same episodes, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng_episodes}
+    {progress}
 
     Returns
     -------
@@ -449,6 +432,7 @@ def _lambda_returns(
     return s, backward_sum(c, gamma * lam), in_episode
 
 
+@shared_docs
 def true_online_prediction(
     env: Any,
     policy: Any,
@@ -478,28 +462,21 @@ def true_online_prediction(
 
     Parameters
     ----------
-    env : FiniteMDP, batched simulator or gymnasium.Env
-        The environment (a gymnasium environment needs Discrete spaces).
+    {env}
     policy : array, shape (S, A)
         The policy pi(a | s) to evaluate.
-    episodes : int
-        Episodes per run.
+    {episodes}
     lam : float
         Trace decay lambda in [0, 1].
     alpha : float
         Step size, in (0, 1].
-    gamma : float, optional
-        Discount; the environment's own by default.
+    {gamma}
     initial : float or array of shape (S,)
         Initial state values; V is 0 at terminal states.
-    max_steps : int, optional
-        Cap on an episode's length (a truncation); 100,000 by default.
-    runs : int, optional
-        Independent runs, computed in lockstep; None for one run without a runs axis.
-    rng : None, int or numpy.random.Generator
-        The randomness of the whole call; the same seed gives the same episodes, bit for bit.
-    progress : bool
-        Show a progress bar of the episodes played (tqdm; terminals and notebooks).
+    {max_steps}
+    {runs}
+    {rng_episodes}
+    {progress}
 
     Returns
     -------
