@@ -20,22 +20,17 @@ BLOCKS = 4
 
 
 def assert_same_mean(fast: np.ndarray, slow: np.ndarray, what: str) -> None:
-    """The means over axis 0 (independent runs) agree within Z standard errors."""
+    """The means over axis 0 (independent runs) agree within Z standard errors.
+
+    If both are samples of one distribution, the variance of the two samples together
+    estimates its variance (also for proportions near 0 or 1, where a small sample may
+    show none)."""
     fast, slow = np.asarray(fast, dtype=float), np.asarray(slow, dtype=float)
-    se = np.sqrt(fast.var(axis=0, ddof=1) / len(fast) + slow.var(axis=0, ddof=1) / len(slow))
+    variance = np.concatenate([fast, slow]).var(axis=0, ddof=1)
+    se = np.sqrt(variance * (1 / len(fast) + 1 / len(slow)))
     diff = fast.mean(axis=0) - slow.mean(axis=0)
     z = np.abs(diff) / np.maximum(se, 1e-12)
     assert np.all(z < Z), f"{what}: fast - reference = {diff.round(3)}, z = {z.round(1)}"
-
-
-def run_statistics(rewards: np.ndarray, optimal: np.ndarray, error: np.ndarray | None) -> dict:
-    """Per-run statistics from (runs, steps) records and the (runs,) final errors of Q."""
-    runs, steps = rewards.shape
-    blocks = lambda x: x.reshape(runs, BLOCKS, steps // BLOCKS).mean(axis=2)  # noqa: E731
-    statistics = {"reward": blocks(rewards), "optimal": blocks(optimal)}
-    if error is not None:
-        statistics["error"] = error[:, None]
-    return statistics
 
 
 def q_error(Q: np.ndarray, q_star: np.ndarray, initial: float) -> np.ndarray:
@@ -45,13 +40,15 @@ def q_error(Q: np.ndarray, q_star: np.ndarray, initial: float) -> np.ndarray:
     return ((Q - q_star) ** 2 * tried).sum(axis=-1) / tried.sum(axis=-1)
 
 
-def fast_statistics(method, problem, runs, seed, **params) -> dict:
+def fast_runs(method, problem, runs: int, seed: int, **params) -> tuple:
+    """(rewards, optimal) of shape (runs, steps) and the final errors of Q (runs,)."""
     result = method(problem, runs=runs, rng=seed, **params)
     error = q_error(result.estimates, result.q_star, params.get("initial", 0.0))
-    return run_statistics(result.rewards, result.optimal, error if problem.stationary else None)
+    return result.rewards, result.optimal, error
 
 
-def reference_statistics(method, problem, runs, seed, **params) -> dict:
+def reference_runs(method, problem, runs: int, seed: int, **params) -> tuple:
+    """The same from ``runs`` calls of the reference."""
     records = []
     for run_seed in range(1000 * seed, 1000 * seed + runs):
         # the reference draws q* first, so the same seed gives its q* (at t = 1: the final
@@ -59,15 +56,30 @@ def reference_statistics(method, problem, runs, seed, **params) -> dict:
         q_star = problem.true_values(None, np.random.default_rng(run_seed))
         Q, rewards, optimal = method(problem, rng=run_seed, **params)
         records.append((rewards, optimal, q_error(Q, q_star, params.get("initial", 0.0))))
-    rewards, optimal, error = (np.array(x) for x in zip(*records, strict=True))
-    return run_statistics(rewards, optimal, error if problem.stationary else None)
+    return tuple(np.array(x) for x in zip(*records, strict=True))
 
 
-def assert_same_distribution(name: str, problem, fast_runs: int, ref_runs: int, **params):
-    fast = fast_statistics(getattr(rl.bandits, name), problem, fast_runs, 1, **params)
-    slow = reference_statistics(getattr(ref, name), problem, ref_runs, 2, **params)
-    for key in fast:
-        assert_same_mean(fast[key], slow[key], f"{name} {params}: {key}")
+def statistics(records: tuple, blocks: int, stationary: bool) -> dict:
+    """Per run: the mean reward and the fraction of optimal actions in each of ``blocks``
+    blocks of steps, and (stationary problems) the final error of Q."""
+    rewards, optimal, error = records
+    runs, steps = rewards.shape
+    per_block = lambda x: x.reshape(runs, blocks, steps // blocks).mean(axis=2)  # noqa: E731
+    found = {"reward": per_block(rewards), "optimal": per_block(optimal)}
+    if stationary:
+        found["error"] = error[:, None]
+    return found
+
+
+def assert_same_distribution(name: str, problem, fast: int, slow: int, blocks: int = BLOCKS,
+                             **params) -> None:  # fmt: skip
+    """``fast`` runs of rl.bandits.<name> and ``slow`` runs of the reference agree."""
+    one = statistics(fast_runs(getattr(rl.bandits, name), problem, fast, 1, **params), blocks,
+                     problem.stationary)  # fmt: skip
+    other = statistics(reference_runs(getattr(ref, name), problem, slow, 2, **params), blocks,
+                       problem.stationary)  # fmt: skip
+    for key in one:
+        assert_same_mean(one[key], other[key], f"{name} {params}: {key}")
 
 
 # ---------------------------------------------------------------------- the same numbers
@@ -94,6 +106,7 @@ def test_gradient_bandit_same_numbers(problem, baseline):
 # ---------------------------------------------------------------------- in distribution
 TESTBED = rl.bandits.make("testbed")
 DRIFTING = rl.bandits.make("testbed-nonstationary", walk_std=0.1)  # q* moves about 1 in 80 steps
+SURE = rl.bandits.binary((0.0, 1.0))  # rewards 0 and 1 for sure: R_t = 0 only when exploring
 
 
 @pytest.mark.parametrize(
@@ -102,15 +115,19 @@ DRIFTING = rl.bandits.make("testbed-nonstationary", walk_std=0.1)  # q* moves ab
         (TESTBED, {"epsilon": 0.1}),
         (DRIFTING, {"epsilon": 0.1, "alpha": 0.1}),  # Exercise 2.5, sped up
         (TESTBED, {"epsilon": 0.0, "alpha": 0.1, "initial": 5.0}),  # optimistic (Figure 2.3)
+        (SURE, {"epsilon": 0.2}),  # the mean reward is about 1 - epsilon / 2
     ],
-    ids=["sample-average", "constant-alpha-nonstationary", "optimistic"],
+    ids=["sample-average", "constant-alpha-nonstationary", "optimistic", "exploration-rate"],
 )
 def test_epsilon_greedy_in_distribution(problem, params):
     assert_same_distribution("epsilon_greedy", problem, 4000, 150, steps=80, **params)
 
 
-def test_ucb_in_distribution():
-    assert_same_distribution("ucb", TESTBED, 4000, 150, steps=80, c=2.0)
+@pytest.mark.parametrize("problem, c", [(TESTBED, 2.0), (SURE, 1.0)], ids=["testbed", "sure"])
+def test_ucb_in_distribution(problem, c):
+    """On the sure bandit UCB's choices after the first two are fixed by c sqrt(ln t / N)."""
+    blocks = 80 if problem is SURE else BLOCKS  # every step: its reward is (nearly) certain
+    assert_same_distribution("ucb", problem, 4000, 150, blocks=blocks, steps=80, c=c)
 
 
 @pytest.mark.parametrize("name, params", [("epsilon_greedy", {"epsilon": 0.0}),
