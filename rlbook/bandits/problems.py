@@ -375,5 +375,4 @@ def make(name: str, **options: Any) -> Bandit:
     Bandit
         The problem; a ValueError with a "did you mean" for an unknown name or option.
     """
-    problem: Bandit = PROBLEMS.make(name, **options)
-    return problem
+    return PROBLEMS.make(name, **options)

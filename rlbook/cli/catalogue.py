@@ -59,8 +59,7 @@ class Algorithm:
     def problems(self) -> Registry[Any]:
         """The registry whose ``make(name, **options)`` builds this kind's problems."""
         module, registry = PROBLEMS[self.kind]
-        problems: Registry[Any] = getattr(importlib.import_module(module), registry)
-        return problems
+        return getattr(importlib.import_module(module), registry)
 
     @property
     def summary(self) -> str:

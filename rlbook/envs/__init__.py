@@ -63,10 +63,7 @@ class Environment(NamedTuple):
         callable
             ``rlbook.envs.<module>.<function>``, returning a FiniteMDP.
         """
-        builder: Callable[..., FiniteMDP] = getattr(
-            importlib.import_module(f"{__name__}.{self.module}"), self.function
-        )
-        return builder
+        return getattr(importlib.import_module(f"{__name__}.{self.module}"), self.function)
 
 
 #: Every environment by name, in the order of the course.
@@ -154,8 +151,7 @@ def make(name: str, **options: Any) -> FiniteMDP:
     ValueError
         With a "did you mean" for an unknown name or option.
     """
-    mdp: FiniteMDP = ENVIRONMENTS.make(name, **options)
-    return mdp
+    return ENVIRONMENTS.make(name, **options)
 
 
 def make_gymnasium(name: str, render_mode: str | None = None, **options: Any) -> gym.Env:

@@ -149,8 +149,7 @@ def make(name: str, *, quick: bool = False, seed: int | None = None) -> FigureRe
     figures = registry()
     declared = figures.get(name)
     size = declared.quick if quick else declared.full
-    result: FigureResult = figures.make(name, rng=declared.seed if seed is None else seed, **size)
-    return result
+    return figures.make(name, rng=declared.seed if seed is None else seed, **size)
 
 
 def _write_atomically(path: Path, write: Callable[[str], object]) -> None:
