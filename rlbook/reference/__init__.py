@@ -1,7 +1,44 @@
 """Plain single-run versions of the book's boxed algorithms: read these to learn.
 
-Each function is the boxed pseudocode of one algorithm, written as a loop over steps of one
-run, with the section of the book in its docstring. They import nothing but numpy and the
-data model, so a student can read one file. The fast versions (``rl.td.sarsa`` and the rest,
-batched over runs) are tested against them; run those for speed.
+Each function is the boxed pseudocode of one algorithm, written as a loop over the steps of
+one run, with the section of the book in its docstring. They import nothing but numpy and
+the data model, so a student can read one file. The fast versions (``rl.td.sarsa`` and the
+rest, batched over runs) are tested against them; run those for speed.
+
+=================================================  =========================================
+Algorithm (section of the book)                    Reference
+=================================================  =========================================
+simple bandit, epsilon-greedy (2.4)                :func:`bandits.epsilon_greedy`
+UCB action selection (2.7)                         :func:`bandits.ucb`
+gradient bandit (2.8)                              :func:`bandits.gradient_bandit`
+iterative policy evaluation (4.1)                  :func:`dp.policy_evaluation`
+policy iteration (4.3)                             :func:`dp.policy_iteration`
+value iteration (4.4)                              :func:`dp.value_iteration`
+first-visit MC prediction (5.1)                    :func:`mc.prediction`
+Monte Carlo ES (5.3)                               :func:`mc.exploring_starts`
+off-policy MC control (5.7)                        :func:`mc.off_policy_control`
+tabular TD(0) (6.1)                                :func:`td.td0`
+n-step TD (7.1)                                    :func:`td.n_step_td`
+TD(lambda), accumulating/replacing/dutch (12.2)    :func:`td.td_lambda`
+offline and online lambda-return (12.1, 12.4)      :func:`td.offline_lambda_return`,
+                                                   :func:`td.online_lambda_return`
+true online TD(lambda) (12.5)                      :func:`td.true_online_td_lambda`
+Sarsa (6.4)                                        :func:`control.sarsa`
+Q-learning (6.5)                                   :func:`control.q_learning`
+Expected Sarsa (6.6)                               :func:`control.expected_sarsa`
+Double Q-learning (6.7)                            :func:`control.double_q_learning`
+n-step Sarsa (7.2)                                 :func:`control.n_step_sarsa`
+Sarsa(lambda) (12.7)                               :func:`control.sarsa_lambda`
+Watkins's Q(lambda) (12.10)                        :func:`control.q_lambda`
+one-step actor-critic (13.5)                       :func:`control.actor_critic`
+=================================================  =========================================
+
+>>> import rlbook as rl
+>>> V, pi = rl.reference.dp.value_iteration(rl.envs.make("gridworld"), tol=1e-10)
+>>> V.round(1)[:4].tolist()
+[0.0, -1.0, -2.0, -3.0]
 """
+
+from rlbook.reference import bandits, control, dp, mc, td
+
+__all__ = ["bandits", "control", "dp", "mc", "td"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..bandit_problems import Bandit
+from rlbook.bandits.problems import Bandit
 
 
 def epsilon_greedy(
@@ -69,7 +69,7 @@ def epsilon_greedy(
             A = rng.integers(bandit.k)
         else:
             A = rng.choice(np.flatnonzero(Q == Q.max()))
-        R = bandit.rewards(q_star, A, rng)
+        R = float(bandit.rewards(q_star, np.asarray(A), rng))
         N[A] += 1
         Q[A] += (1 / N[A] if alpha is None else alpha) * (R - Q[A])
         rewards[t], optimal[t] = R, q_star[A] == q_star.max()
@@ -128,7 +128,7 @@ def ucb(
         else:
             U = Q + c * np.sqrt(np.log(t) / N)
             A = rng.choice(np.flatnonzero(U == U.max()))
-        R = bandit.rewards(q_star, A, rng)
+        R = float(bandit.rewards(q_star, np.asarray(A), rng))
         N[A] += 1
         Q[A] += (1 / N[A] if alpha is None else alpha) * (R - Q[A])
         rewards[t - 1], optimal[t - 1] = R, q_star[A] == q_star.max()
@@ -185,7 +185,7 @@ def gradient_bandit(
         pi = np.exp(H - H.max())
         pi /= pi.sum()
         A = rng.choice(bandit.k, p=pi)
-        R = bandit.rewards(q_star, A, rng)
+        R = float(bandit.rewards(q_star, np.asarray(A), rng))
         if baseline and t == 1:
             Rbar = R
         one_hot = np.arange(bandit.k) == A

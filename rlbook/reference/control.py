@@ -22,7 +22,7 @@ import numpy as np
 
 from rlbook.mdp import FiniteMDP
 
-#: Cap on an episode's length when none is given (``rlbook.episodes.DEFAULT_MAX_STEPS``).
+#: Cap on an episode's length when none is given (``rlbook.engine.episodes.DEFAULT_MAX_STEPS``).
 MAX_STEPS = 100_000
 
 RNGLike = int | np.random.Generator | None

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mdp import FiniteMDP
+from rlbook.mdp import FiniteMDP
 
 
-def _q(mdp: FiniteMDP, V: np.ndarray, s: int) -> np.ndarray:
+def _q(mdp: FiniteMDP, V: np.ndarray, s: int | np.integer) -> np.ndarray:
     """q(s, a) = r(s, a) + gamma sum_{s'} p(s' | s, a) V(s') for every action a, shape (A,)."""
     return mdp.R[s] + mdp.gamma * (mdp.P[s] @ V)
 

@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..mdp import FiniteMDP
+from rlbook.mdp import FiniteMDP
 
 
 def _episode(
@@ -25,8 +25,10 @@ def _episode(
     max_steps: int,
     rng: np.random.Generator,
 ) -> tuple[list[int], list[int], list[float]] | None:
-    """Generate S_0, A_0, R_1, ..., S_{T-1}, A_{T-1}, R_T from S_0 = ``S``, with A_t =
-    ``choose(S_t, t)``; None if the episode is cut at ``max_steps`` steps."""
+    """Generate S_0, A_0, R_1, ..., S_{T-1}, A_{T-1}, R_T from S_0 = ``S``.
+
+    With A_t = ``choose(S_t, t)``; None if the episode is cut at ``max_steps`` steps.
+    """
     states, actions, rewards = [], [], []
     for t in range(max_steps):
         A = choose(S, t)
@@ -84,7 +86,11 @@ def prediction(
     V, N = np.zeros(mdp.n_states), np.zeros(mdp.n_states)
     for _ in range(episodes):
         episode = _episode(
-            mdp, mdp.reset(rng), lambda S, t: rng.choice(mdp.n_actions, p=pi[S]), max_steps, rng
+            mdp,
+            int(mdp.reset(rng)),
+            lambda S, t: rng.choice(mdp.n_actions, p=pi[S]),
+            max_steps,
+            rng,
         )
         if episode is None:
             continue
@@ -216,7 +222,7 @@ def off_policy_control(
     C = np.zeros_like(Q)
     for _ in range(episodes):
         episode = _episode(
-            mdp, mdp.reset(rng), lambda S, t: rng.choice(mdp.n_actions, p=b[S]), max_steps, rng
+            mdp, int(mdp.reset(rng)), lambda S, t: rng.choice(mdp.n_actions, p=b[S]), max_steps, rng
         )
         if episode is None:
             continue
