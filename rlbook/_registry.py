@@ -28,13 +28,12 @@ ValueError: grid 'gridworld' has no option 'sise' (did you mean 'size'?); its op
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import inspect
 import types
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any, Generic, TypeVar
 
-from rlbook._validation import did_you_mean
+from rlbook._validation import did_you_mean, unknown_name
 
 E = TypeVar("E")
 
@@ -64,11 +63,7 @@ def unknown(kind: str, name: str, choices: Iterable[str]) -> ValueError:
     ValueError
         To be raised by the caller.
     """
-    choices = sorted(choices)
-    close = difflib.get_close_matches(str(name), choices, n=1, cutoff=CLOSE)
-    return ValueError(
-        f"unknown {kind} {name!r}{did_you_mean(name, close)}; choose from {', '.join(choices)}"
-    )
+    return unknown_name(kind, name, choices, cutoff=CLOSE)
 
 
 def first_line(function: Callable[..., Any], default: str) -> str:

@@ -56,18 +56,20 @@ def seed_of(rng: RNGLike) -> int | None:
     return None
 
 
-def did_you_mean(name: str, choices: Iterable[str]) -> str:
-    """Return ``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``."""
-    close = difflib.get_close_matches(str(name), list(choices), n=1, cutoff=0.5)
+def did_you_mean(name: str, choices: Iterable[str], cutoff: float = 0.5) -> str:
+    """Return ``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``.
+
+    ``cutoff`` is how alike (difflib's ratio) a choice must be to be suggested.
+    """
+    close = difflib.get_close_matches(str(name), list(choices), n=1, cutoff=cutoff)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
-def unknown_name(kind: str, name: str, choices: Iterable[str]) -> ValueError:
+def unknown_name(kind: str, name: str, choices: Iterable[str], cutoff: float = 0.5) -> ValueError:
     """The error for an unknown name: what was given, a suggestion, and every valid name."""
     choices = sorted(choices)
-    return ValueError(
-        f"unknown {kind} {name!r}{did_you_mean(name, choices)}; choose from {', '.join(choices)}"
-    )
+    close = did_you_mean(name, choices, cutoff)
+    return ValueError(f"unknown {kind} {name!r}{close}; choose from {', '.join(choices)}")
 
 
 def check_real(name: str, value: object) -> float:

@@ -40,8 +40,8 @@ def maximization_bias(*, n_actions_b: int = 10, mean: float = -0.1, std: float =
     --------
     >>> import rlbook as rl
     >>> mdp = rl.envs.make("maximization-bias")
-    >>> mdp.allowed[mdp.state_index("A")].sum(), mdp.allowed[mdp.state_index("B")].sum()
-    (np.int64(2), np.int64(10))
+    >>> int(mdp.allowed[mdp.state_index("A")].sum()), int(mdp.allowed[mdp.state_index("B")].sum())
+    (2, 10)
     >>> float(mdp.R[mdp.state_index("B"), 3])
     -0.1
     """

@@ -28,10 +28,10 @@ from matplotlib.figure import Figure
 
 from rlbook import td
 from rlbook._validation import RNGLike
+from rlbook.engine.traces import bump  # the package's own trace rule, for the trace panel
 from rlbook.figures import FigureResult, FigureSpec
 from rlbook.figures._seeds import shared_seed
 from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, walk_19
-from rlbook.td.prediction import _visit  # the package's own trace rule, for the trace panel
 
 #: The lambdas of Figures 12.3, 12.6 and 12.8.
 FIGURE_12_LAMBDAS = (0.0, 0.4, 0.8, 0.9, 0.95, 0.975, 0.99, 1.0)
@@ -221,15 +221,14 @@ def trace_over_time(
     ndarray, shape (3, steps)
         z_t after the step at time t, for TRACE_KINDS in order.
     """
-    z = np.zeros((len(TRACE_KINDS), 1))
-    one = np.zeros(1, dtype=np.int64)
+    z = np.zeros(len(TRACE_KINDS))
     out = np.empty((len(TRACE_KINDS), steps))
     for t in range(steps):
         z *= decay
         if t in visits:
             for k, kind in enumerate(TRACE_KINDS):
-                _visit(z[k : k + 1], one, one, kind, alpha)
-        out[:, t] = z[:, 0]
+                z[k] = bump(z[k], kind, alpha)
+        out[:, t] = z
     return out
 
 

@@ -50,6 +50,7 @@ def greedy_path(mdp, Q, start, max_len=100):
 
 
 # ---------------------------------------------------------------------- convergence to DP
+@pytest.mark.slow
 def test_off_policy_methods_reach_q_star_on_the_gridworld():
     grid = rl.envs.make("gridworld")
     q_star = rl.dp.value_iteration(grid).Q
@@ -83,6 +84,7 @@ def test_on_policy_methods_with_glie_exploration_approach_q_star(method):
     assert np.sum(gaps < 1e-9) >= 6 and gaps.max() < 1.0
 
 
+@pytest.mark.slow
 def test_q_learning_finds_an_optimal_policy_on_slippery_frozen_lake():
     mdp = rl.FiniteMDP.from_gymnasium(gym.make("FrozenLake-v1"), gamma=0.95)
     start = int(np.flatnonzero(mdp.initial)[0])
@@ -294,6 +296,7 @@ def test_each_episode_starts_from_the_values_its_predecessor_left(name):
 
 
 # ---------------------------------------------------------------------- the textbook's results
+@pytest.mark.slow
 def test_example_6_6_sarsa_walks_safely_and_q_learning_along_the_edge():
     cliff = rl.envs.make("cliff-walking")
     start = cliff.state_index((3, 0))

@@ -344,6 +344,7 @@ def test_example_6_2_td_beats_constant_alpha_mc_on_the_random_walk():
     assert td[-1] < 0.4 * td[0]
 
 
+@pytest.mark.slow
 def test_figure_6_2_batch_td_is_below_batch_mc():
     mdp = walk5()
     pi, true = rl.policy.uniform(mdp), v_pi(mdp)
