@@ -211,7 +211,10 @@ class Episodes:
         runs = ended.nonzero()[0]
         self._G[runs] = 0.0
         self.t[runs] = 0
-        self.s = _restart(self.env, s_next, ended, runs, self.rng)
+        if self._stateful is not None:  # copies of a gymnasium environment
+            self.s = self._stateful.reset_runs(s_next, ended, self.rng)
+        else:
+            self.s = _restart(self.env, s_next, runs, self.rng)
         return Transition(s, a, r, s_next, terminated, done, active, episode, t)
 
     def _simulate(self, s: np.ndarray, a: np.ndarray) -> Step:
@@ -228,11 +231,9 @@ class Episodes:
 
 
 def _restart(
-    env: Simulator, s_next: np.ndarray, done: np.ndarray, runs: np.ndarray, rng: np.random.Generator
+    env: Simulator, s_next: np.ndarray, runs: np.ndarray, rng: np.random.Generator
 ) -> np.ndarray:
-    """``s_next`` with the runs in ``done`` (their indices: ``runs``) at fresh start states."""
-    if isinstance(env, StatefulSimulator):  # copies of a gymnasium environment
-        return env.reset_runs(s_next, done, rng)
+    """``s_next`` with the runs ``runs`` at fresh start states."""
     s = np.array(s_next, copy=True)
     s[runs] = env.reset(rng, size=runs.size)
     return s
