@@ -6,7 +6,7 @@ Two workloads, at the book's full size (2000 runs x 1000 steps on the 10-armed t
     ``rl.bandits.epsilon_greedy(..., runs=2000)``;
 (b) Figure 2.6: the parameter study (epsilon-greedy, gradient bandit, UCB and optimistic
     greedy over their grids of powers of two, 25 settings), through the figure function
-    ``rl.figures.bandits.parameter_study`` (drawing included, a few hundredths of a second).
+    ``rl.figures.ch02_bandits.parameter_study`` (drawing included, a few hundredths of a second).
 
 The loop is the classic textbook way of writing the same methods: for each run, for each
 step, choose an action with numpy scalar operations and update the estimate of that action.
@@ -44,7 +44,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 
 import rlbook as rl  # noqa: E402
-from rlbook.figures import bandits as figures  # noqa: E402
+from rlbook.figures import ch02_bandits as figures  # noqa: E402
 
 K = 10
 RUNS = 2000

@@ -26,7 +26,7 @@ if str(ROOT) not in sys.path:  # run from a checkout, without installing the pac
     sys.path.insert(0, str(ROOT))
 
 import rlbook as rl  # noqa: E402
-from rlbook import _learn  # noqa: E402
+from rlbook.engine import learn as _learn  # noqa: E402
 
 
 def bare_loop(mdp: rl.FiniteMDP, pi: np.ndarray) -> None:
