@@ -277,7 +277,7 @@ def choose_epsilon_greedy(
         One action per run.
     """
     a = _policy.greedy_action(q, mask, rng)
-    explore = np.flatnonzero(rng.random(q.shape[0]) < epsilon)
+    explore = np.less(rng.random(q.shape[0]), epsilon).nonzero()[0]  # (flatnonzero is slower)
     if explore.size:
         a[explore] = (
             rng.integers(q.shape[1], size=explore.size)

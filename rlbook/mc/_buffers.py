@@ -111,7 +111,7 @@ class EpisodeBuffer:
         Finished
             Their steps as padded blocks; the buffer rows are reused by the next episodes.
         """
-        run = np.flatnonzero(step.done & step.terminated)
+        run = (step.done & step.terminated).nonzero()[0]
         length = step.t[run] + 1
         L = int(length.max()) if run.size else 0
         valid = np.arange(L)[None, :] < length[:, None]
@@ -179,5 +179,5 @@ class History:
         """
         if self.states is None:
             return
-        run = np.flatnonzero(step.done)
+        run = step.done.nonzero()[0]
         self.array[run, step.episode[run] + 1] = values[run[:, None], self.states[None, :]]

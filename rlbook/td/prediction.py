@@ -261,7 +261,7 @@ def _n_step_tail(
 
     G_{tau:T} = R_{tau+1} + gamma G_{tau+1:T}, G_{T:T} = V(S_T) (0 if terminal).
     """
-    ended = np.flatnonzero(step.done)
+    ended = step.done.nonzero()[0]
     T = step.t[ended] + 1
     width = int(min(S_buf.shape[1] - 1, T.max()))  # the most pending updates of any of them
     slots = (tick - width + 1 + np.arange(width)) % S_buf.shape[1]  # oldest first
@@ -366,7 +366,7 @@ def lambda_return_prediction(
             steps.store(step)
             if not step.done.any():
                 continue
-            ended = np.flatnonzero(step.done)
+            ended = step.done.nonzero()[0]
             s, G, in_episode = _lambda_returns(V, steps, step, ended, gamma, lam)
             if summed:  # every increment from the V of the episode's start, added together
                 increment = np.where(in_episode, alpha * (G - V[ended[:, None], s]), 0.0)
