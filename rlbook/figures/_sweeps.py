@@ -5,22 +5,23 @@ n or lambda, the RMS error over the 19 states of the walk, averaged over its fir
 episodes and 100 runs, against the step size alpha. :func:`step_size_sweep` computes one
 such curve per run; :func:`draw_sweep` draws the mean curves with the book's clipped axes.
 
-Common random numbers: the episodes of a prediction method depend only on the seed (its
-policy is fixed and every method of :mod:`rlbook.td` draws in the same order), so every
-(alpha, setting) point restarts from one seed and sees the same episodes. The differences
-between points are then differences between the methods, not between the episodes drawn,
-and the curves are smooth.
+Each figure is one :func:`rlbook.experiment.sweep` per method, whose cells are packed along
+the runs axis, so every (setting, alpha) point has its own independent runs. The episodes of a
+prediction method depend only on the randomness (its policy is fixed and every method of
+:mod:`rlbook.td` draws in the same order), so two sweeps with the same seed and alphas play
+the same episodes in the same cells: the figures' equal settings (n = 1 and lambda = 0, true
+online TD(lambda) and TD(lambda) at lambda = 0) agree exactly.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
 
-from rlbook import dp, envs
+from rlbook import dp, envs, experiment
 from rlbook import policy as pol
 from rlbook._validation import RNGLike
 from rlbook.mdp import FiniteMDP
@@ -30,6 +31,11 @@ from rlbook.mdp import FiniteMDP
 #: Laid out as a row of numbers (so ``fmt: skip``), not one a line.
 SWEEP_ALPHAS = (0.0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6,
                 0.7, 0.8, 0.9, 1.0)  # fmt: skip
+
+#: Settings (values of n or lambda) played in one lockstep call, every alpha of each. The same
+#: number in every figure gives equal settings of two figures the same chunk, so the same
+#: episodes (n = 1 of Figure 7.2 and lambda = 0 of Figure 12.6).
+SETTINGS_PER_CALL = 2
 
 #: The y range of the book's sweep figures; larger errors (and inf/nan) leave the axes.
 SWEEP_YLIM = (0.25, 0.55)
@@ -58,14 +64,18 @@ def step_size_sweep(
     episodes: int,
     runs: int,
     rng: RNGLike,
+    grid: Mapping[str, Sequence[Any]] | None = None,
     **params: Any,
 ) -> np.ndarray:
-    """Each run's RMS error over the non-terminal states, averaged over its episodes, per alpha.
+    """Each run's RMS error over the non-terminal states, averaged over its episodes.
 
-    The error after episode k is sqrt(mean_s (V_k(s) - v_pi(s))^2) over the non-terminal
-    states; a run's point is the mean of it over k = 1 .. ``episodes``. alpha = 0 leaves V at
-    its initial values, so that point is their error, computed without a call (the methods
-    take alpha in (0, 1]). A diverging setting gives inf or nan, kept as they are.
+    One :func:`rlbook.experiment.sweep` of ``method`` over ``grid`` x ``alphas``: the cells
+    are packed along the runs axis, ``SETTINGS_PER_CALL`` settings of the grid (each with
+    every alpha) in one lockstep call, so a whole figure is a few calls. The error
+    after episode k is sqrt(mean_s (V_k(s) - v_pi(s))^2) over the non-terminal states; a
+    run's point is the mean of it over k = 1 .. ``episodes``. alpha = 0 leaves V at its
+    initial values, so that point is their error, computed without a call (the methods take
+    alpha in (0, 1]). A diverging setting gives inf or nan, kept as they are.
 
     Parameters
     ----------
@@ -82,28 +92,47 @@ def step_size_sweep(
     episodes : int
         Episodes per run, whose errors are averaged.
     runs : int
-        Independent runs at each step size.
+        Independent runs at each point.
     rng : None, int, numpy.random.Generator or numpy.random.SeedSequence
-        Passed unchanged to every call: a seed (not a Generator) gives every call the same
-        episodes.
+        The sweep's seed. Sweeps with the same seed and alphas play the same episodes in the
+        same cells, since every method of :mod:`rlbook.td` draws them in the same order (so
+        ``n = 1`` of one sweep and ``lam = 0`` of another agree exactly).
+    grid : mapping of str to sequence, optional
+        The other swept parameters (``{"n": [1, 2, 4]}``), in front of alpha.
     **params
-        The method's other keywords (``n``, ``lam``, ``trace``, ``initial``, ...).
+        The method's other keywords (``lam``, ``trace``, ``initial``, ...).
 
     Returns
     -------
-    ndarray, shape (runs, len(alphas))
-        The average RMS error of every run at every step size.
+    ndarray, shape (*grid shape, runs, len(alphas))
+        The average RMS error of every run at every point.
     """
+    grid = dict(grid or {})
+    shape = tuple(len(values) for values in grid.values())
     states = ~np.asarray(mdp.terminal, dtype=bool)
-    errors = np.empty((runs, len(alphas)))
-    for j, alpha in enumerate(alphas):
-        if alpha == 0:
-            V = np.broadcast_to(np.asarray(params.get("initial", 0.0), dtype=float), v_true.shape)
-            errors[:, j] = np.sqrt(np.mean((V - v_true)[states] ** 2))
-            continue
-        result = method(mdp, policy, episodes=episodes, alpha=alpha, runs=runs, rng=rng, **params)
-        with np.errstate(over="ignore", invalid="ignore"):  # diverged: inf and nan as data
-            errors[:, j] = result.rms_error(v_true, states)[:, 1:].mean(axis=1)
+    alphas = list(alphas)
+    errors = np.empty((*shape, runs, len(alphas)))
+    initial = np.broadcast_to(np.asarray(params.get("initial", 0.0), dtype=float), v_true.shape)
+    zero = [j for j, alpha in enumerate(alphas) if alpha == 0]
+    errors[..., zero] = np.sqrt(np.mean((initial - v_true)[states] ** 2))
+    rest = [j for j, alpha in enumerate(alphas) if alpha != 0]
+    if not rest:
+        return errors
+    study = experiment.sweep(
+        method,
+        mdp,
+        grid={**grid, "alpha": [alphas[j] for j in rest]},
+        runs=runs,
+        rng=rng,
+        chunk=SETTINGS_PER_CALL * len(rest),
+        policy=policy,
+        episodes=episodes,
+        **params,
+    )
+    history = study["history"][..., 1:, :][..., states]  # (*grid, alpha, runs, episodes, S')
+    with np.errstate(over="ignore", invalid="ignore"):  # diverged: inf and nan as data
+        rms = np.sqrt(np.mean((history - v_true[states]) ** 2, axis=-1)).mean(axis=-1)
+    errors[..., rest] = np.moveaxis(rms, -2, -1)  # alpha last: (*grid, runs, alpha)
     return errors
 
 

@@ -6,10 +6,12 @@ the Figure with the numbers it drew; the true values are those of
 the non-terminal states.
 
 Common random numbers: a prediction method's episodes depend only on its seed (the policy is
-fixed and ``rl.td`` and ``rl.mc`` draw in the same order), so the curves of one panel all
-restart from one child seed of ``rng`` and see the same episodes: TD and MC, or every step
-size of a sweep, are compared on the same data, and what separates their curves is the
-method. The single run of Example 6.2's left panel has a seed of its own.
+fixed and ``rl.td`` and ``rl.mc`` draw in the same order), so the curves of Example 6.2 and
+Figure 6.2 restart from one child seed of ``rng`` and see the same episodes: TD and MC are
+compared on the same data, and what separates their curves is the method. The single run of
+Example 6.2's left panel has a seed of its own. Figure 7.2 is one
+:func:`rlbook.experiment.sweep` (:mod:`rlbook.figures._sweeps`), every (n, alpha) point with
+its own runs.
 
 Examples
 --------
@@ -245,12 +247,12 @@ def nstep_random_walk(
     For n = 1, 2, 4, ..., 512, the RMS error over the 19 states, averaged over the first
     ``episodes`` episodes and ``runs`` runs, at each step size; values start at 0. Large n
     with large alpha diverges: those points are inf or nan in the data and leave the
-    book's y range 0.25 .. 0.55. Every point plays the same episodes (one shared seed).
+    book's y range 0.25 .. 0.55.
 
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of the one child seed every point restarts from.
+        Seed or generator of the sweep's seed (shared by the sweep figures).
     runs : int
         Runs averaged at each point (100 in the book).
     episodes : int
@@ -264,23 +266,17 @@ def nstep_random_walk(
         ``data``: ``n`` (10,), ``alphas`` (A,) and ``rms`` (10, A), the mean errors.
     """
     mdp, pi, v_true = walk_19()
-    seed = shared_seed(rng)
-    rms = np.stack(
-        [
-            step_size_sweep(
-                td.n_step_prediction,
-                mdp,
-                pi,
-                v_true,
-                alphas=alphas,
-                n=n,
-                episodes=episodes,
-                runs=runs,
-                rng=seed,
-            ).mean(axis=0)
-            for n in FIGURE_7_2_NS
-        ]
-    )
+    rms = step_size_sweep(
+        td.n_step_prediction,
+        mdp,
+        pi,
+        v_true,
+        grid={"n": FIGURE_7_2_NS},
+        alphas=alphas,
+        episodes=episodes,
+        runs=runs,
+        rng=shared_seed(rng),
+    ).mean(axis=1)
     fig = Figure(figsize=(8.5, 5.2), layout="constrained")
     ax = fig.subplots()
     draw_sweep(ax, alphas, rms, [f"n = {n}" for n in FIGURE_7_2_NS])

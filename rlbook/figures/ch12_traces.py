@@ -5,9 +5,9 @@ Figures 12.3, 12.6 and 12.8 are step-size sweeps on the 19-state random walk (re
 the first 10 episodes and 100 runs, against alpha, on the book's clipped y range 0.25 ..
 0.55. ``traces-compared`` puts the three kinds of trace of TD(lambda) side by side.
 
-Common random numbers: the episodes depend only on the seed (the policy is fixed), so every
-point of a figure restarts from one child seed of ``rng`` and sees the same episodes (see
-:mod:`rlbook.figures._sweeps`). A setting that diverges is kept as inf or nan in ``data``
+Each figure is one :func:`rlbook.experiment.sweep` (see :mod:`rlbook.figures._sweeps`): every
+(lambda, alpha) point has its own runs, and equal settings of two figures play the same
+episodes. A setting that diverges is kept as inf or nan in ``data``
 and drawn as a line leaving the axes.
 
 Examples
@@ -56,24 +56,18 @@ def _lambda_sweep(
 ) -> FigureResult:
     """The sweep of ``method`` over FIGURE_12_LAMBDAS x ``alphas``, drawn as Figure ``number``."""
     mdp, pi, v_true = walk_19()
-    seed = shared_seed(rng)
-    rms = np.stack(
-        [
-            step_size_sweep(
-                method,
-                mdp,
-                pi,
-                v_true,
-                alphas=alphas,
-                lam=lam,
-                episodes=episodes,
-                runs=runs,
-                rng=seed,
-                **params,
-            ).mean(axis=0)
-            for lam in FIGURE_12_LAMBDAS
-        ]
-    )
+    rms = step_size_sweep(
+        method,
+        mdp,
+        pi,
+        v_true,
+        grid={"lam": FIGURE_12_LAMBDAS},
+        alphas=alphas,
+        episodes=episodes,
+        runs=runs,
+        rng=shared_seed(rng),
+        **params,
+    ).mean(axis=1)
     fig = Figure(figsize=(8.5, 5.2), layout="constrained")
     ax = fig.subplots()
     draw_sweep(ax, alphas, rms, [rf"$\lambda = {lam:g}$" for lam in FIGURE_12_LAMBDAS])
@@ -99,7 +93,7 @@ def lambda_return_random_walk(
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of the one child seed every point restarts from.
+        Seed or generator of the sweep's seed (shared by the sweep figures).
     runs : int
         Runs averaged at each point (100 in the book).
     episodes : int
@@ -135,7 +129,7 @@ def td_lambda_random_walk(
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of the one child seed every point restarts from.
+        Seed or generator of the sweep's seed (shared by the sweep figures).
     runs : int
         Runs averaged at each point (100 in the book).
     episodes : int
@@ -172,7 +166,7 @@ def true_online_random_walk(
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of the one child seed every point restarts from.
+        Seed or generator of the sweep's seed (shared by the sweep figures).
     runs : int
         Runs averaged at each point (100 in the book).
     episodes : int
@@ -250,7 +244,7 @@ def traces_compared(
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of the one child seed every point restarts from.
+        Seed or generator of the sweep's seed (shared by the sweep figures).
     runs : int
         Runs averaged at each point.
     episodes : int
@@ -267,13 +261,12 @@ def traces_compared(
         ``true_online_rms`` (A,); ``visits`` and ``z`` (3, 30), the traces drawn on the right.
     """
     mdp, pi, v_true = walk_19()
-    seed = shared_seed(rng)
     sweep: dict[str, Any] = {
         "alphas": alphas,
         "lam": lam,
         "episodes": episodes,
         "runs": runs,
-        "rng": seed,
+        "rng": shared_seed(rng),
     }
     rms = np.stack(
         [
