@@ -19,6 +19,6 @@ def test_python_tour_runs():
 def test_readme_names_the_two_commands_that_ci_runs():
     text = README.read_text()
     ci = (README.parent / ".ci" / "run").read_text()
-    assert 'pip install ".[test]" && python -m pytest' in text
-    assert 'python -m pip install -q ".[test]" && python -m pytest' in ci
+    assert 'pip install ".[test]" && python -m pytest -n auto\n' in text
+    assert 'python -m pip install -q ".[test]" && python -m pytest -n auto\n' in ci
     assert "pip install . && rlbook run sarsa --env gridworld" in text
