@@ -188,7 +188,7 @@ def n_step_prediction(
 
     The states and rewards of the last n steps live in circular buffers of shape (runs, n)
     indexed by the lockstep tick, so the n-step return of every run is one matrix-vector
-    product; the pending updates of the runs whose episode ended are computed together.
+    product (with gamma = 1, a difference of running sums of the rewards); the pending updates of the runs whose episode ended are computed together.
     With n per run the buffers hold the largest n steps, and each run weighs its own last n.
 
     Parameters
@@ -240,14 +240,24 @@ def n_step_prediction(
     S_buf = np.zeros((run.size, N), dtype=np.int64)  # S_t and R_{t+1} of tick k: slot k % N
     R_buf = np.zeros((run.size, N))
     weights, gamma_n = _n_step_weights(gamma, n_, N)
+    # With gamma = 1 the sum of the last n rewards is a difference of the episode's running
+    # sums P (of R_1 .. R_{t+1}, kept for the last N + 1 ticks): O(1) per run, whatever n.
+    undiscounted = np.ndim(gamma) == 0 and gamma == 1
+    P, P_buf = np.zeros(run.size), np.zeros((run.size, N + 1))
     tick = 0
     with quiet():
         while loop.running:
             step = loop.step()
             S_buf[:, tick % N], R_buf[:, tick % N] = step.s, step.r
-            start = N - 1 - tick % N  # discount: gamma^(n-1-m) at the slot of age m < n
-            discount = weights[..., start : start + N]
-            G = weighted_sums(R_buf, discount) + gamma_n * ~step.terminated * V[run, step.s_next]
+            if undiscounted:
+                P = np.where(step.t == 0, 0.0, P) + step.r
+                P_buf[:, tick % (N + 1)] = P
+                P_tau = np.where(step.t >= n_, P_buf[run, (tick - n_) % (N + 1)], 0.0)
+                rewards = P - P_tau  # R_{tau+1} + ... + R_{t+1}
+            else:
+                start = N - 1 - tick % N  # discount: gamma^(n-1-m) at the slot of age m < n
+                rewards = weighted_sums(R_buf, weights[..., start : start + N])
+            G = rewards + gamma_n * ~step.terminated * V[run, step.s_next]
             s_tau = S_buf[run, (tick + 1 - n_) % N]  # S_tau, tau = t - n + 1
             delta = np.where(step.active & (step.t >= n_ - 1), G - V[run, s_tau], 0.0)
             V[run, s_tau] += alpha * delta
