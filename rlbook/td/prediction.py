@@ -188,8 +188,9 @@ def n_step_prediction(
 
     The states and rewards of the last n steps live in circular buffers of shape (runs, n)
     indexed by the lockstep tick, so the n-step return of every run is one matrix-vector
-    product (with gamma = 1, a difference of running sums of the rewards); the pending updates of the runs whose episode ended are computed together.
-    With n per run the buffers hold the largest n steps, and each run weighs its own last n.
+    product (with gamma = 1, a difference of running sums of the rewards); the pending
+    updates of the runs whose episode ended are computed together. With n per run the
+    buffers hold the largest n steps, and each run weighs its own last n.
 
     Parameters
     ----------
