@@ -444,8 +444,10 @@ class _EpisodeSteps:
             self.arrays = {
                 key: np.concatenate([b, np.zeros_like(b)], axis=1) for key, b in self.arrays.items()
             }
+        width = self.arrays["r"].shape[1]
+        cell = self.run * width + step.t  # [run, t] in the flat arrays (faster than 2-d indexing)
         for key, b in self.arrays.items():
-            b[self.run, step.t] = getattr(step, key)
+            b.reshape(-1)[cell] = getattr(step, key)
 
     def of(self, runs: np.ndarray, width: int) -> tuple[np.ndarray, ...]:
         """The first ``width`` steps of the episodes of ``runs``: (S_t, R_{t+1}, S_{t+1})."""
