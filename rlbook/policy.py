@@ -43,6 +43,7 @@ __all__ = [
     "random_action",
     "row_max",
     "sample",
+    "sample_cumulative",
     "sample_rows",
     "softmax",
     "uniform",
@@ -329,7 +330,24 @@ def sample_rows(probs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     ndarray of int, shape (...)
         The index drawn from each row.
     """
-    cum = np.cumsum(probs, axis=-1)
+    return sample_cumulative(np.cumsum(probs, axis=-1), rng)
+
+
+def sample_cumulative(cum: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """:func:`sample_rows` given the rows' cumulative sums (for a policy drawn from often).
+
+    Parameters
+    ----------
+    cum : ndarray, shape (..., A)
+        ``np.cumsum(probs, axis=-1)`` of the rows.
+    rng : numpy.random.Generator
+        One uniform per row.
+
+    Returns
+    -------
+    ndarray of int, shape (...)
+        The index drawn from each row, the same as :func:`sample_rows` draws.
+    """
     u = rng.random((*cum.shape[:-1], 1)) * cum[..., -1:]
     return np.minimum((u >= cum).sum(axis=-1), cum.shape[-1] - 1)
 

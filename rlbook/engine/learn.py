@@ -878,7 +878,13 @@ def terminal_states(env: object) -> np.ndarray | None:
     return mask
 
 
-def policy_actions(policy: np.ndarray, s: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def policy_actions(
+    policy: np.ndarray,
+    s: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    cumulative: np.ndarray | None = None,
+) -> np.ndarray:
     """A ~ pi(. | s) for every run; ``policy`` is (S, A) or one per run (runs, S, A).
 
     Parameters
@@ -889,10 +895,19 @@ def policy_actions(policy: np.ndarray, s: np.ndarray, rng: np.random.Generator) 
         The runs' states.
     rng : numpy.random.Generator
         The randomness of the draw.
+    cumulative : ndarray, optional
+        ``np.cumsum(policy, axis=-1)``, made once by a loop whose policy is fixed: the same
+        draws, without summing the rows at every step.
 
     Returns
     -------
     ndarray of int, shape (runs,)
         One action per run.
     """
-    return _policy.sample(policy, s, rng)
+    if cumulative is None:
+        return _policy.sample(policy, s, rng)
+    if cumulative.ndim == 2:
+        rows = cumulative[s]
+    else:  # one policy per run: row s[i] of policy[i]
+        rows = np.take_along_axis(cumulative, s[:, None, None], axis=-2)[:, 0, :]
+    return _policy.sample_cumulative(rows, rng)

@@ -79,6 +79,7 @@ class PredictionLoop:
         )
         self.env = self.setup.env
         self.policy = check_policy(self.env, policy)
+        self._cumulative = np.cumsum(self.policy, axis=-1)  # pi is fixed: its sums made once
         self.gamma = self.setup.gamma
         self.V = _learn.initial_table("initial", initial, (self.env.n_states,), self.setup.runs)
         terminal = getattr(self.env, "terminal", None)  # V(terminal) = 0, as in rlbook.dp
@@ -103,7 +104,9 @@ class PredictionLoop:
             The step of every run (see :class:`rlbook.engine.episodes.Transition`).
         """
         return self.lockstep.step(
-            _learn.policy_actions(self.policy, self.lockstep.s, self.setup.rng)
+            _learn.policy_actions(
+                self.policy, self.lockstep.s, self.setup.rng, cumulative=self._cumulative
+            )
         )
 
     def record(self, step: Transition) -> None:
