@@ -3,12 +3,12 @@
 Each function calls the public API (``rl.bandits``, ``rl.plot``) and returns the Figure with
 the numbers it drew. Every curve of a figure gets its own child generator
 (``Generator.spawn``), so each curve has an independent stream and the whole figure is
-reproducible from the one seed its spec declares. The exception is the parameter study of
-Figure 2.6, whose 25 settings all restart from one child stream and so play the same problems
-(common random numbers): there the claims are differences of a few hundredths between
-settings, which independent draws of the problems would blur. Curves are means over runs with
-a 95% confidence band (:func:`rlbook.plot.learning_curve`); the ``data`` of each figure holds
-the mean curves, "% optimal action" in percent as drawn.
+reproducible from the one seed its spec declares. The parameter study of Figure 2.6 is one
+:func:`rlbook.experiment.sweep` per method: its settings are packed along the runs axis of one
+lockstep call, and each setting plays its own independent runs (its own problems of the
+testbed). Curves are means over runs with a 95% confidence band
+(:func:`rlbook.plot.learning_curve`); the ``data`` of each figure holds the mean curves, "%
+optimal action" in percent as drawn.
 
 Examples
 --------
@@ -22,17 +22,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from fractions import Fraction
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
-from rlbook import bandits, plot
+from rlbook import bandits, experiment, plot
 from rlbook._validation import RNGLike
 from rlbook.figures import BookSize, FigureResult, FigureSpec
-from rlbook.figures._seeds import children, restart_seed
+from rlbook.figures._seeds import children
 
 #: The exploration rates of Figure 2.2 (0 is the greedy method).
 FIGURE_2_2_EPSILONS = (0.0, 0.01, 0.1)
@@ -304,18 +304,16 @@ def gradient(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000) -> Fig
     return FigureResult(fig, data)
 
 
-def _study_method(name: str, value: float) -> Callable[..., bandits.BanditResult]:
-    """The call of Figure 2.6's method ``name`` at parameter ``value``."""
-    problem = bandits.make("testbed")
-    if name == "epsilon_greedy":
-        return lambda **run: bandits.epsilon_greedy(problem, epsilon=value, **run)
-    if name == "gradient_bandit":
-        return lambda **run: bandits.gradient_bandit(problem, alpha=value, **run)
-    if name == "ucb":
-        return lambda **run: bandits.ucb(problem, c=value, **run)
-    return lambda **run: bandits.epsilon_greedy(
-        problem, epsilon=0.0, alpha=0.1, initial=value, **run
-    )
+def _study_method(name: str) -> tuple[Callable[..., bandits.BanditResult], dict[str, Any]]:
+    """Figure 2.6's method ``name``: the function swept and its arguments that stay fixed."""
+    if name == "optimistic":  # greedy (epsilon = 0) with a constant step size, over Q_1
+        return bandits.epsilon_greedy, {"epsilon": 0.0, "alpha": 0.1}
+    methods: dict[str, Callable[..., bandits.BanditResult]] = {
+        "epsilon_greedy": bandits.epsilon_greedy,
+        "gradient_bandit": bandits.gradient_bandit,
+        "ucb": bandits.ucb,
+    }
+    return methods[name], {}
 
 
 def _fraction(x: float) -> str:
@@ -333,7 +331,7 @@ def parameter_study(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000)
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator of one child stream that every setting restarts from.
+        Seed or generator; each method's sweep gets its own child stream.
     runs : int
         Independent problems of the testbed at each point (2000 in the book).
     steps : int
@@ -352,20 +350,27 @@ def parameter_study(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000)
         "ucb": r"UCB ($c$)",
         "optimistic": r"greedy with optimistic initialisation ($Q_0$, $\alpha = 0.1$)",
     }
-    grids = {name: 2.0 ** np.arange(lo, hi + 1) for name, _, lo, hi in FIGURE_2_6_GRIDS}
-    # Common random numbers: every setting starts from the same seed, so all 25 play the same
-    # `runs` problems (q* is the first draw of a run) and differences between settings are not
-    # masked by which problems were drawn; the curves' peaks differ by a few hundredths only.
-    shared = restart_seed(children(rng, 1)[0])
+    problem = bandits.make("testbed")
     fig = Figure(figsize=(8, 5.5), layout="constrained")
     ax = fig.subplots()
     data: dict[str, np.ndarray] = {}
-    for name, grid in grids.items():
-        per_run = np.empty((runs, grid.size))  # each run's average reward at each value
-        for j, value in enumerate(grid):
-            play = _study_method(name, value)
-            result = play(steps=steps, runs=runs, rng=np.random.default_rng(shared))
-            per_run[:, j] = result.rewards.mean(axis=1)
+    streams = children(rng, len(FIGURE_2_6_GRIDS))
+    for (name, parameter, lo, hi), stream in zip(FIGURE_2_6_GRIDS, streams, strict=True):
+        grid = 2.0 ** np.arange(lo, hi + 1)
+        method, fixed = _study_method(name)
+        # One lockstep call per method, all its settings side by side along the runs axis
+        # (chunk: by default a sweep of 2000 runs a setting plays each setting alone).
+        study = experiment.sweep(
+            method,
+            problem,
+            grid={parameter: grid.tolist()},
+            runs=runs,
+            rng=stream,
+            chunk=grid.size,
+            steps=steps,
+            **fixed,
+        )
+        per_run = study["rewards"].mean(axis=-1).T  # each run's average reward, (runs, grid)
         plot.learning_curve(per_run, grid, ax=ax, label=labels[name])
         data[name] = per_run.mean(axis=0)
         data[f"{name}_grid"] = grid
@@ -556,7 +561,7 @@ FIGURES = (
         "Figure 2.6, section 2.10",
         parameter_study,
         full={"runs": 2000, "steps": 1000},
-        quick={"runs": 500, "steps": 1000},
+        quick={"runs": 2000, "steps": 1000},  # fewer runs blur its few-hundredths claims
         book=TESTBED,
     ),
     FigureSpec(

@@ -96,7 +96,7 @@ def test_gradient_figure_shows_figure_2_5():
         assert with_baseline > without + 15, alpha
 
 
-@pytest.mark.slow  # 25 settings of four methods: 15 s
+@pytest.mark.slow  # 25 settings of four methods, 2000 runs each: 8 s
 def test_parameter_study_figure_shows_figure_2_6():
     data = figures.make("bandits-parameter-study", quick=True).data
     best = {}
@@ -107,7 +107,10 @@ def test_parameter_study_figure_shows_figure_2_6():
         assert 0 < peak < curve.size - 1, (name, curve.round(3))  # an inverted U
         assert curve[peak] > max(curve[0], curve[-1]) + 0.03, name
         best[name] = curve[peak]
-    # UCB does best (every setting plays the same problems, so this few-hundredths gap shows).
+    # UCB does best, by a few hundredths. Each setting plays its own problems (no common
+    # random numbers), so the quick size is the book's 2000 runs: there this gap and UCB's
+    # 0.03 above its ends held on 24 of 24 seeds, but at about two standard errors, not
+    # three (the smallest gap seen: 0.002). At 500 runs UCB's 0.03 failed on 3 of 16 seeds.
     assert max(best, key=best.get) == "ucb", best
     assert 1.38 < best["ucb"] < 1.58  # the book: about 1.5
 
