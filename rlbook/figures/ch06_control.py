@@ -35,7 +35,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from rlbook import envs, plot, td
+from rlbook import envs, experiment, plot, td
 from rlbook._validation import RNGLike
 from rlbook.figures import BookSize, FigureResult, FigureSpec
 from rlbook.figures._seeds import children
@@ -311,13 +311,33 @@ def cliff_walking(*, rng: RNGLike = None, runs: int = 1000, episodes: int = 500)
 
 
 # ---------------------------------------------------------------------- Figure 6.3
+def _alpha_study(
+    method: Callable[..., ControlResult],
+    mdp: FiniteMDP,
+    alphas: tuple[float, ...],
+    runs: int,
+    episodes: int,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """The sum of rewards of every episode of every run at each alpha, (alphas, runs, episodes).
+
+    One sweep over alpha (epsilon = 0.1): ``rl.experiment`` packs cells along the runs axis,
+    as many to a lockstep call as make about 2000 runs (a cell with more runs plays alone).
+    """
+    study = experiment.sweep(
+        method, mdp, grid={"alpha": alphas}, runs=runs, rng=rng, episodes=episodes, epsilon=EPSILON
+    )
+    returns: np.ndarray = study["returns"]
+    return returns
+
+
 def interim_asymptotic(
     *,
     rng: RNGLike = None,
-    interim_runs: int = 500,
+    interim_runs: int = 5000,
     interim_episodes: int = 100,
     asymptotic_runs: int = 10,
-    asymptotic_episodes: int = 1000,
+    asymptotic_episodes: int = 3000,
     alphas: tuple[float, ...] = FIGURE_6_3_ALPHAS,
 ) -> FigureResult:
     """Figure 6.3: interim and asymptotic performance of TD control on cliff walking vs alpha.
@@ -334,7 +354,8 @@ def interim_asymptotic(
     Parameters
     ----------
     rng : None, int or numpy.random.Generator
-        Seed or generator; every (method, alpha, interim or asymptotic) gets a child stream.
+        Seed or generator; each of the six sweeps (a method's interim or asymptotic study)
+        gets a child stream, and each lockstep call of a sweep a stream of its own.
     interim_runs : int
         Runs averaged over for the interim performance.
     interim_episodes : int
@@ -353,46 +374,32 @@ def interim_asymptotic(
         n), the mean sum of rewards per episode of each method at each alpha.
     """
     mdp = envs.make("cliff-walking")
-    streams = iter(children(rng, 2 * len(FIGURE_6_3_METHODS) * len(alphas)))
+    streams = iter(children(rng, 2 * len(FIGURE_6_3_METHODS)))
     burn_in = asymptotic_episodes // 2
     fig = Figure(figsize=(10, 5.5), layout="constrained")
     ax = fig.subplots()
     interim, asymptotic = [], []
     styles = {"Sarsa": ("C0", "v"), "Expected Sarsa": ("C3", "x"), "Q-learning": ("k", "s")}
     for label, method in FIGURE_6_3_METHODS:
-        early, late = [], []  # per run, one column per alpha
-        for alpha in alphas:
-            short = method(
-                mdp,
-                episodes=interim_episodes,
-                alpha=alpha,
-                epsilon=EPSILON,
-                runs=interim_runs,
-                rng=next(streams),
-            )
-            long = method(
-                mdp,
-                episodes=asymptotic_episodes,
-                alpha=alpha,
-                epsilon=EPSILON,
-                runs=asymptotic_runs,
-                rng=next(streams),
-            )
-            early.append(short.returns.mean(axis=1))
-            late.append(long.returns[:, burn_in:].mean(axis=1))
+        short = _alpha_study(method, mdp, alphas, interim_runs, interim_episodes, next(streams))
+        long = _alpha_study(
+            method, mdp, alphas, asymptotic_runs, asymptotic_episodes, next(streams)
+        )
+        early = short.mean(axis=-1).T  # each run's mean return, (runs, alphas)
+        late = long[..., burn_in:].mean(axis=-1).T
         color, marker = styles[label]
-        curves: tuple[tuple[list[np.ndarray], str, LineStyleType], ...] = (
+        curves: tuple[tuple[np.ndarray, str, LineStyleType], ...] = (
             (late, "Asymptotic", "-"),
             (early, "Interim", "--"),
         )
         for values, kind, line in curves:
             mean, _ = plot.learning_curve(
-                np.stack(values, axis=1), alphas, ax=ax, label=f"{kind} {label}", color=color
+                values, alphas, ax=ax, label=f"{kind} {label}", color=color
             )
             mean.set_linestyle(line)
             mean.set_marker(marker)
-        interim.append(np.mean(early, axis=1))
-        asymptotic.append(np.mean(late, axis=1))
+        interim.append(early.mean(axis=0))
+        asymptotic.append(late.mean(axis=0))
     ax.set_ylim(-160, 0)
     ax.set_xlim(min(alphas) - 0.02, max(alphas) + 0.02)
     ax.set_xticks(alphas)
@@ -401,8 +408,8 @@ def interim_asymptotic(
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
     ax.set_title(
         f"Figure 6.3: TD control on cliff walking ($\\varepsilon$ = {EPSILON}); interim: first "
-        f"{interim_episodes} episodes, {interim_runs} runs;\nasymptotic: episodes "
-        f"{burn_in + 1}-{asymptotic_episodes} of {asymptotic_runs} runs (95% bands)",
+        f"{interim_episodes:,} episodes, {interim_runs:,} runs;\nasymptotic: episodes "
+        f"{burn_in + 1:,}-{asymptotic_episodes:,} of {asymptotic_runs:,} runs (95% bands)",
         fontsize=10,
     )
     data = {
@@ -640,10 +647,10 @@ FIGURES = (
         "Figure 6.3, section 6.6",
         interim_asymptotic,
         full={
-            "interim_runs": 500,
+            "interim_runs": 5000,
             "interim_episodes": 100,
             "asymptotic_runs": 10,
-            "asymptotic_episodes": 1000,
+            "asymptotic_episodes": 3000,
         },
         quick={
             "interim_runs": 100,
@@ -659,8 +666,12 @@ FIGURES = (
                 "asymptotic_runs": 10,
                 "asymptotic_episodes": 100_000,
             },
-            "The book averages every episode of its asymptotic runs; here the second half of "
-            "each run, the first half discarded as the learning transient.",
+            "A tenth of the book's interim runs and 3% of its asymptotic episodes, so that the "
+            "figure takes about three minutes on one core; the book's sizes would take about a "
+            "quarter of an hour for the interim study and about an hour for the asymptotic one "
+            "(Sarsa at alpha = 1 keeps getting worse and its episodes longer, some 200 steps "
+            "by episode 5,000). The book averages every episode of its asymptotic runs; here "
+            "the second half of each run, the first half discarded as the learning transient.",
         ),
     ),
     FigureSpec(

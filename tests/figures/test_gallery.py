@@ -20,8 +20,8 @@ CHEAP = "dp-gambler"
 
 #: The figures whose full size is not the book's (Sutton & Barto, 2nd edition): Figure 5.2
 #: averages 100 runs where the book shows one, Figure 5.4 stops at 10^6 episodes (the book:
-#: 10^8), Example 6.5 averages 100 runs (the book: one), and Figure 6.3 has 500 interim runs
-#: (the book: 50,000) and 1000 asymptotic episodes per run (the book: 100,000).
+#: 10^8), Example 6.5 averages 100 runs (the book: one), and Figure 6.3 has 5000 interim runs
+#: (the book: 50,000) and 3000 asymptotic episodes per run (the book: 100,000).
 NOT_THE_BOOKS_SIZE = {
     "mc-blackjack-control",
     "mc-infinite-variance",
@@ -141,8 +141,8 @@ def test_the_figures_whose_full_size_is_not_the_books_say_so():
         notes[name] = figures.size_note(declared.full, declared.book)
     assert {name for name, note in notes.items() if note} == NOT_THE_BOOKS_SIZE
     assert "episodes 1,000,000 here, 100,000,000 in the book" in notes["mc-infinite-variance"]
-    assert "interim runs 500 here, 50,000 in the book" in notes["td-interim-asymptotic"]
-    assert "asymptotic episodes 1,000 here, 100,000 in the book" in notes["td-interim-asymptotic"]
+    assert "interim runs 5,000 here, 50,000 in the book" in notes["td-interim-asymptotic"]
+    assert "asymptotic episodes 3,000 here, 100,000 in the book" in notes["td-interim-asymptotic"]
     assert "runs 100 here, 1 in the book" in notes["td-windy-gridworld"]
 
 
