@@ -400,7 +400,19 @@ def interim_asymptotic(
             mean.set_marker(marker)
         interim.append(early.mean(axis=0))
         asymptotic.append(late.mean(axis=0))
-    ax.set_ylim(-160, 0)
+    bottom = -160
+    ax.set_ylim(bottom, 0)
+    below = [  # points off the book's y range, named at the bottom edge
+        f"{kind} {label}, $\\alpha$ = {alpha:g}: {value:.0f}"
+        for kind, values in (("asymptotic", asymptotic), ("interim", interim))
+        for (label, _), row in zip(FIGURE_6_3_METHODS, values, strict=True)
+        for alpha, value in zip(alphas, row, strict=True)
+        if value < bottom
+    ]
+    if below:
+        more = f"\n... and {len(below) - 3} more" if len(below) > 3 else ""
+        note = "Below the axes:\n" + "\n".join(below[:3]) + more
+        ax.text(0.01, 0.02, note, transform=ax.transAxes, fontsize=8, color="0.3")
     ax.set_xlim(min(alphas) - 0.02, max(alphas) + 0.02)
     ax.set_xticks(alphas)
     ax.set_xlabel(r"$\alpha$")

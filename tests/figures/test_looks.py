@@ -87,3 +87,21 @@ def test_batch_updating_says_which_errors_are_off_its_scale():
     assert high > top  # after the first episodes, as in the book's scale
     notes = [text.get_text() for text in ax.texts]
     assert any("off the scale" in note and f"{high:.2f}" in note for note in notes), notes
+
+
+def test_figure_6_3_names_the_points_below_its_axes():
+    from rlbook.figures import ch06_control as chapter6
+
+    # two interim episodes: every interim point is far below the book's -160
+    result = chapter6.interim_asymptotic(
+        rng=0, interim_runs=20, interim_episodes=2, asymptotic_runs=3, asymptotic_episodes=100,
+        alphas=(0.2, 1.0),
+    )  # fmt: skip
+    laid_out(result.figure)
+    (ax,) = result.figure.axes
+    notes = [text.get_text() for text in ax.texts if text.get_text().startswith("Below")]
+    assert len(notes) == 1
+    lowest = result.data["interim"][0, 0]
+    assert lowest < -160 and f"interim Sarsa, $\\alpha$ = 0.2: {lowest:.0f}" in notes[0]
+    assert "... and 3 more" in notes[0]  # 6 interim points below: 3 named
+    assert ax.get_ylim() == (-160, 0)
