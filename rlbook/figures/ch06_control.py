@@ -412,7 +412,8 @@ def interim_asymptotic(
     if below:
         more = f"\n... and {len(below) - 3} more" if len(below) > 3 else ""
         note = "Below the axes:\n" + "\n".join(below[:3]) + more
-        ax.text(0.01, 0.02, note, transform=ax.transAxes, fontsize=8, color="0.3")
+        # at the bottom centre, where the curves of the book's figure leave room
+        ax.text(0.5, 0.03, note, transform=ax.transAxes, fontsize=8, color="0.3", ha="center")
     ax.set_xlim(min(alphas) - 0.02, max(alphas) + 0.02)
     ax.set_xticks(alphas)
     ax.set_xlabel(r"$\alpha$")
