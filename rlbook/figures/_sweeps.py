@@ -20,10 +20,13 @@ from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 from rlbook import dp, envs, experiment
 from rlbook import policy as pol
 from rlbook._validation import RNGLike
+from rlbook.figures import FigureResult
+from rlbook.figures._seeds import shared_seed
 from rlbook.mdp import FiniteMDP
 
 #: The step sizes of the sweeps: 0 (the initial values' error, no call needed), small steps
@@ -173,3 +176,70 @@ def draw_sweep(
     ax.set_ylim(min(ylim[0], np.floor(lowest / 0.05) * 0.05), ylim[1])
     ax.set_xlabel(r"$\alpha$")
     ax.grid(alpha=0.3)
+
+
+def sweep_figure(
+    method: Callable[..., Any],
+    setting: str,
+    values: Sequence[Any],
+    labels: Sequence[str],
+    title: str,
+    *,
+    rng: RNGLike,
+    runs: int,
+    episodes: int,
+    alphas: Sequence[float],
+    **params: Any,
+) -> FigureResult:
+    """A sweep figure of the book: one curve of the mean error against alpha per setting.
+
+    Parameters
+    ----------
+    method : callable
+        A prediction method of :mod:`rlbook.td`.
+    setting : str
+        The parameter of the curves (``"n"`` or ``"lam"``).
+    values : sequence
+        Its values, one curve each.
+    labels : sequence of str
+        The legend label of each curve.
+    title : str
+        The start of the title (``"Figure 7.2: n-step TD"``).
+    rng : None, int or numpy.random.Generator
+        Seed or generator of the sweep's seed (shared by the sweep figures).
+    runs : int
+        Runs averaged at each point.
+    episodes : int
+        Episodes whose errors are averaged.
+    alphas : sequence of float
+        The step sizes, in [0, 1] (0: the error of the initial values).
+    **params
+        The method's other keywords (``trace``, ...).
+
+    Returns
+    -------
+    FigureResult
+        ``data``: ``setting`` (the values), ``alphas`` and ``rms`` (values, alphas), the mean
+        errors.
+    """
+    mdp, pi, v_true = walk_19()
+    rms = step_size_sweep(
+        method,
+        mdp,
+        pi,
+        v_true,
+        grid={setting: values},
+        alphas=alphas,
+        episodes=episodes,
+        runs=runs,
+        rng=shared_seed(rng),
+        **params,
+    ).mean(axis=1)
+    fig = Figure(figsize=(8.5, 5.2), layout="constrained")
+    ax = fig.subplots()
+    draw_sweep(ax, alphas, rms, labels)
+    ax.set_ylabel(f"Average RMS error over 19 states\nand first {episodes} episodes")
+    fig.legend(frameon=False, loc="outside right center")
+    ax.set_title(f"{title} on the 19-state random walk ({runs} runs)")
+    data = {setting: np.array(values), "alphas": np.array(alphas), "rms": rms}
+    return FigureResult(fig, data)

@@ -31,7 +31,7 @@ from rlbook import policy as pol
 from rlbook._validation import RNGLike
 from rlbook.figures import BookSize, FigureResult, FigureSpec
 from rlbook.figures._seeds import restart_seed, shared_seed
-from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, walk_19
+from rlbook.figures._sweeps import SWEEP_ALPHAS, sweep_figure
 
 #: The episodes after which Example 6.2's left panel shows the TD(0) estimates.
 EXAMPLE_6_2_SNAPSHOTS = (0, 1, 10, 100)
@@ -265,26 +265,17 @@ def nstep_random_walk(
     FigureResult
         ``data``: ``n`` (10,), ``alphas`` (A,) and ``rms`` (10, A), the mean errors.
     """
-    mdp, pi, v_true = walk_19()
-    rms = step_size_sweep(
+    return sweep_figure(
         td.n_step_prediction,
-        mdp,
-        pi,
-        v_true,
-        grid={"n": FIGURE_7_2_NS},
-        alphas=alphas,
-        episodes=episodes,
+        "n",
+        FIGURE_7_2_NS,
+        [f"n = {n}" for n in FIGURE_7_2_NS],
+        "Figure 7.2: n-step TD",
+        rng=rng,
         runs=runs,
-        rng=shared_seed(rng),
-    ).mean(axis=1)
-    fig = Figure(figsize=(8.5, 5.2), layout="constrained")
-    ax = fig.subplots()
-    draw_sweep(ax, alphas, rms, [f"n = {n}" for n in FIGURE_7_2_NS])
-    ax.set_ylabel(f"Average RMS error over 19 states\nand first {episodes} episodes")
-    fig.legend(frameon=False, loc="outside right center")
-    ax.set_title(f"Figure 7.2: n-step TD on the 19-state random walk ({runs} runs)")
-    data = {"n": np.array(FIGURE_7_2_NS), "alphas": np.array(alphas), "rms": rms}
-    return FigureResult(fig, data)
+        episodes=episodes,
+        alphas=alphas,
+    )
 
 
 FIGURES = (

@@ -31,7 +31,7 @@ from rlbook._validation import RNGLike
 from rlbook.engine.traces import bump  # the package's own trace rule, for the trace panel
 from rlbook.figures import BookSize, FigureResult, FigureSpec
 from rlbook.figures._seeds import shared_seed
-from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, walk_19
+from rlbook.figures._sweeps import SWEEP_ALPHAS, draw_sweep, step_size_sweep, sweep_figure, walk_19
 
 #: The lambdas of Figures 12.3, 12.6 and 12.8.
 FIGURE_12_LAMBDAS = (0.0, 0.4, 0.8, 0.9, 0.95, 0.975, 0.99, 1.0)
@@ -55,27 +55,18 @@ def _lambda_sweep(
     **params: Any,
 ) -> FigureResult:
     """The sweep of ``method`` over FIGURE_12_LAMBDAS x ``alphas``, drawn as Figure ``number``."""
-    mdp, pi, v_true = walk_19()
-    rms = step_size_sweep(
+    return sweep_figure(
         method,
-        mdp,
-        pi,
-        v_true,
-        grid={"lam": FIGURE_12_LAMBDAS},
-        alphas=alphas,
-        episodes=episodes,
+        "lam",
+        FIGURE_12_LAMBDAS,
+        [rf"$\lambda = {lam:g}$" for lam in FIGURE_12_LAMBDAS],
+        f"Figure {number}: {name}",
+        rng=rng,
         runs=runs,
-        rng=shared_seed(rng),
+        episodes=episodes,
+        alphas=alphas,
         **params,
-    ).mean(axis=1)
-    fig = Figure(figsize=(8.5, 5.2), layout="constrained")
-    ax = fig.subplots()
-    draw_sweep(ax, alphas, rms, [rf"$\lambda = {lam:g}$" for lam in FIGURE_12_LAMBDAS])
-    ax.set_ylabel(f"Average RMS error over 19 states\nand first {episodes} episodes")
-    fig.legend(frameon=False, loc="outside right center")
-    ax.set_title(f"Figure {number}: {name} on the 19-state random walk ({runs} runs)")
-    data = {"lam": np.array(FIGURE_12_LAMBDAS), "alphas": np.array(alphas), "rms": rms}
-    return FigureResult(fig, data)
+    )
 
 
 def lambda_return_random_walk(
