@@ -313,11 +313,14 @@ def draw(rows: list[dict[str, Any]], axes: Sequence[str], label: str, title: str
     """
     from matplotlib.figure import Figure
 
+    from rlbook.plot import curves
+
     x_name = "alpha" if "alpha" in axes else axes[0]
     others = [name for name in axes if name != x_name]
     figure = Figure(figsize=(6.4, 4.2), layout="constrained")
     ax = figure.add_subplot()
     keys = sorted({tuple(row[name] for name in others) for row in rows}, key=lambda k: k)
+    bands = []
     for key in keys:
         line = [row for row in rows if tuple(row[name] for name in others) == key]
         x = np.array([row[x_name] for row in line], dtype=float)
@@ -327,11 +330,16 @@ def draw(rows: list[dict[str, Any]], axes: Sequence[str], label: str, title: str
             f"{SYMBOLS.get(name, name)} = {value:g}"
             for name, value in zip(others, key, strict=True)
         )
-        (drawn,) = ax.plot(x, y, marker=".", label=text or None)
-        ax.fill_between(x, y - half, y + half, color=drawn.get_color(), alpha=0.2, lw=0)
+        (drawn,) = ax.plot(x, y, marker=".", label=text or None, gid=curves.CURVE_GID)
+        bands.append((x, y, half, drawn.get_color()))
+    curves.fit_limits(ax, rule="fence")  # a diverging setting runs off the top, with a note
+    top = ax.get_ylim()[1]
+    for x, y, half, color in bands:  # 95% intervals, where the mean is on the axes
+        shown = np.isfinite(y) & (y <= top)
+        ax.fill_between(x, y - half, y + half, where=shown, color=color, alpha=0.2, lw=0)
     ax.set_xlabel(SYMBOLS.get(x_name, x_name))
     ax.set_ylabel(label)
-    ax.set_title(title)
+    figure.suptitle(title)  # above the axes' note on clipped points
     ax.grid(alpha=0.3)
     if others:
         ax.legend(fontsize="small")

@@ -30,6 +30,10 @@ ROBUST_QUANTILES = (0.02, 0.98)
 #: Only a range of the curves this many times wider than that of the quantiles is clipped
 #: (about 20 for the cliff's first episodes; under 4 for the rise of a bandit's reward).
 OUTLIER_RATIO = 5.0
+#: A parameter study's y range ends this many interquartile ranges above the third quartile.
+FENCE = 3.0
+#: The gid of the mean curves that :func:`fit_limits` fits the y-limits to.
+CURVE_GID = "learning-curve"
 
 
 def mean_and_band(
@@ -125,7 +129,7 @@ def _draw(
     ax: Axes, curve: _Curve, label: str | None, level: float | None, color: str | None
 ) -> tuple[Line2D, PolyCollection | None]:
     mean, low, high = mean_and_band(curve.values, level=level or 0.95)
-    (line,) = ax.plot(curve.x, mean, label=label, color=color, gid="learning-curve")
+    (line,) = ax.plot(curve.x, mean, label=label, color=color, gid=CURVE_GID)
     band = None
     if level is not None:
         band = ax.fill_between(curve.x, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
@@ -146,15 +150,31 @@ def _label_axes(ax: Axes, curves: Sequence[_Curve]) -> None:
             ax.set_ylabel(ylabel)
 
 
-def _fit_limits(ax: Axes) -> None:
-    """Limits: x from the first to the last point, y robust to an outlying episode, with a note.
+def fit_limits(ax: Axes, *, rule: str = "quantiles") -> None:
+    """Limits: x from the first to the last point, y robust to outlying points, with a note.
 
-    The limits cover every learning curve drawn on ``ax`` so far. y spans the curves' range
-    plus a tenth, unless that range is over ``OUTLIER_RATIO`` times the span between their
-    ``ROBUST_QUANTILES``: then it is that span plus a tenth, and a note above the axes says
-    how far the curves go beyond it.
+    The limits cover every curve drawn on ``ax`` so far with the gid ``CURVE_GID`` (the
+    learning curves, and the curves of ``rlbook sweep --plot``), with a tenth of their
+    span added. Outlying points leave the axes, and a note above them says how far the
+    curves go beyond:
+
+    * ``"quantiles"`` (a learning curve: hundreds of points): y spans the curves' range
+      unless it is over ``OUTLIER_RATIO`` times the span between their
+      ``ROBUST_QUANTILES`` (the cliff's first episode); then it is that span;
+    * ``"fence"`` (a parameter study: a few points per curve, minima that matter): y spans
+      from the lowest point up to the third quartile plus ``FENCE`` interquartile ranges
+      (a setting that diverges runs off the top).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes whose limits are set.
+    rule : {"quantiles", "fence"}
+        Which points count as outlying.
     """
-    lines = [line for line in ax.get_lines() if line.get_gid() == "learning-curve"]
+    if rule not in ("quantiles", "fence"):
+        raise ValueError(f"rule must be 'quantiles' or 'fence', got {rule!r}")
+    lines = [line for line in ax.get_lines() if line.get_gid() == CURVE_GID]
     xs = np.concatenate([np.asarray(line.get_xdata(), dtype=float) for line in lines])
     ys = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in lines])
     ys = ys[np.isfinite(ys)]
@@ -164,10 +184,14 @@ def _fit_limits(ax: Axes) -> None:
         text.remove()
     if not ys.size:
         return
-    lo, hi = np.quantile(ys, ROBUST_QUANTILES)
     low, high = ys.min(), ys.max()
-    if high - low > OUTLIER_RATIO * (hi - lo):
-        low, high = lo, hi
+    if rule == "fence":
+        q1, q3 = np.quantile(ys, (0.25, 0.75))
+        high = min(high, q3 + FENCE * (q3 - q1)) if q3 > q1 else high
+    else:
+        lo, hi = np.quantile(ys, ROBUST_QUANTILES)
+        if high - low > OUTLIER_RATIO * (hi - lo):
+            low, high = lo, hi
     pad = 0.1 * (high - low) or 0.1 * abs(high) or 0.1
     low, high = low - pad, high + pad
     ax.set_ylim(low, high)
@@ -249,7 +273,7 @@ def learning_curve(
     _label_axes(ax, [curve])
     fit = isinstance(values, Result) if robust is None else robust
     if fit:
-        _fit_limits(ax)
+        fit_limits(ax)
     return drawn
 
 
@@ -370,5 +394,5 @@ def learning_curves(
     ]
     ax.legend(title=title or None, fontsize="small", title_fontsize="small")
     if robust:
-        _fit_limits(ax)
+        fit_limits(ax)
     return drawn

@@ -118,6 +118,33 @@ def test_the_plot_draws_a_curve_per_setting_over_alpha():
     np.testing.assert_allclose(ax.get_lines()[1].get_ydata(), [0.9, 1.0, 1.2])
 
 
+def test_a_diverging_setting_runs_off_the_top_of_the_plot_with_a_note():
+    # lambda = 0.9 diverges at alpha = 0.8 (as TD(lambda) on the walk does): the book's way is
+    # to let it leave the axes, keep every minimum in view, and leave the others' scale alone
+    rows = [
+        {
+            "alpha": a,
+            "lam": lam,
+            "mean": 0.3 + 0.2 * a + lam / 10,
+            "half_width": 0.01,
+            "diverged": 0,
+        }
+        for lam in (0.0, 0.4, 0.9)
+        for a in (0.1, 0.2, 0.4, 0.6, 0.8)
+    ]
+    rows[-1].update(mean=1.8e7, half_width=2.7e7)  # fmt: skip
+    figure = cli_sweep.draw(rows, ["lam", "alpha"], "RMS error", "study")
+    ax = figure.axes[0]
+    low, high = ax.get_ylim()
+    finite = [row["mean"] for row in rows[:-1]]
+    assert low < min(finite) and max(finite) < high < 2  # all the others on a readable scale
+    notes = [text.get_text() for text in ax.texts if text.get_text().startswith("y clipped")]
+    assert len(notes) == 1 and "1.8e+07" in notes[0]
+    for band in ax.collections:  # no interval band is drawn where the mean is off the axes
+        for path in band.get_paths():
+            assert path.vertices[:, 1].max() < high
+
+
 def test_a_bandit_sweep_reports_the_average_reward(cli, tmp_path):
     status, out, err = cli("sweep", "ucb", "--c", "0.5,2", "--steps", "50", "--runs", "20",
                            "--seed", "1", "--out", tmp_path / "s", "--no-progress")  # fmt: skip
