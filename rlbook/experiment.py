@@ -34,6 +34,7 @@ import itertools
 import json
 import os
 import pickle
+import typing
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -68,6 +69,7 @@ class _Plan:
     runs: int
     entropy: int
     fixed: dict[str, Any]
+    keep: tuple[str, ...] | None = None
 
     def identity(self) -> dict[str, Any]:
         """What a store must match to be reused (JSON-able)."""
@@ -82,6 +84,7 @@ class _Plan:
             "entropy": str(self.entropy),
             "chunks": [list(chunk) for chunk in self.chunks],
             "fixed": {name: _fingerprint(value) for name, value in sorted(self.fixed.items())},
+            "fields": None if self.keep is None else list(self.keep),
             "version": __version__,
         }
 
@@ -186,6 +189,17 @@ class SweepResult:
             The method's result type, with a runs axis of ``runs``.
         """
         index = self._index(values)
+        needed = [
+            f.name
+            for f in dataclasses.fields(self.result_type)
+            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        ]
+        dropped = [name for name in needed if name not in self.fields and name not in self.static]
+        if dropped:
+            raise ValueError(
+                f"cell() rebuilds the whole {self.result_type.__name__}, but this sweep kept "
+                f"only {', '.join(self.fields)} (fields=...); read them with sweep[name]"
+            )
         flat = int(np.ravel_multi_index(index, self.shape))
         per_run = {name: array[index] for name, array in self.fields.items()}
         params = dict(self.static.get("params", {}))
@@ -224,6 +238,7 @@ def sweep(
     store: str | os.PathLike[str] | None = None,
     chunk: int | None = None,
     progress: bool = False,
+    fields: Sequence[str] | None = None,
     **fixed: Any,
 ) -> SweepResult:
     """Run ``method`` on ``env`` at every setting of ``grid``, ``runs`` runs each.
@@ -252,6 +267,10 @@ def sweep(
         default as many as keep a call at about ``RUNS_PER_CALL`` runs.
     progress : bool
         Show a progress bar over the cells.
+    fields : sequence of str, optional
+        Keep only these per-run fields of the method's result (``("returns",)``), dropped in
+        the worker as each chunk finishes: a large study then holds what it plots, not every
+        run's ``Q``. :meth:`SweepResult.cell` needs them all. All by default.
     **fixed
         The method's other keyword arguments, the same in every cell (``policy=pi``,
         ``episodes=100``).
@@ -261,7 +280,7 @@ def sweep(
     SweepResult
         Every per-run field with the grid's axes in front.
     """
-    plan = _plan(method, env, grid, runs, rng, chunk, fixed)
+    plan = _plan(method, env, grid, runs, rng, chunk, fixed, fields)
     folder = _open_store(store, plan) if store is not None else None
     done = {bounds: _load_chunk(folder, bounds) for bounds in _stored(folder, plan)}
     pending = [bounds for bounds in plan.chunks if bounds not in done]
@@ -290,6 +309,7 @@ def _plan(
     rng: RNGLike,
     chunk: int | None,
     fixed: dict[str, Any],
+    fields: Sequence[str] | None = None,
 ) -> _Plan:
     from rlbook._validation import check_count, check_rng
 
@@ -306,7 +326,33 @@ def _plan(
     bounds = [(a, min(a + chunk, len(cells))) for a in range(0, len(cells), chunk)]
     entropy = _entropy(rng, check_rng)
     shape = tuple(len(values) for values in axes.values())
-    return _Plan(function, env, axes, shape, cells, bounds, packed, runs, entropy, dict(fixed))
+    keep = None if fields is None else _check_fields(function, fields)
+    return _Plan(
+        function, env, axes, shape, cells, bounds, packed, runs, entropy, dict(fixed), keep
+    )
+
+
+def _check_fields(function: Callable[..., Any], fields: Sequence[str]) -> tuple[str, ...]:
+    """``fields`` as a tuple, each a field of the method's result type, or a ValueError."""
+    if isinstance(fields, str):
+        fields = [fields]
+    keep = tuple(str(name) for name in fields)
+    if not keep:
+        raise ValueError("fields is empty: name the result fields to keep, or leave it None")
+    try:  # the result type, from the method's annotations (else checked on the results)
+        result_type = typing.get_type_hints(function).get("return")
+    except Exception:
+        result_type = None
+    if isinstance(result_type, type) and dataclasses.is_dataclass(result_type):
+        arrays = {f.name for f in dataclasses.fields(result_type) if "ndarray" in str(f.type)}
+        known = [name for name in sorted(arrays) if name not in STATIC_FIELDS]
+        for name in keep:
+            if name not in known:
+                raise ValueError(
+                    f"{function.__name__} results have no field {name!r}"
+                    f"{did_you_mean(name, known)}; they have {', '.join(known)}"
+                )
+    return keep
 
 
 def _method(method: Callable[..., Any] | str) -> Callable[..., Any]:
@@ -388,7 +434,7 @@ def _play(
     plan: _Plan, pending: list[tuple[int, int]], executor: concurrent.futures.Executor | None
 ) -> Iterable[tuple[tuple[int, int], dict[str, Any]]]:
     tasks = [(plan.method, plan.env, plan.cells[a:b], plan.packed, plan.runs,
-              (plan.entropy, a, b), plan.fixed) for a, b in pending]  # fmt: skip
+              (plan.entropy, a, b), plan.fixed, plan.keep) for a, b in pending]  # fmt: skip
     if executor is None:
         for bounds, task in zip(pending, tasks, strict=True):
             yield bounds, _run_chunk(*task)
@@ -413,6 +459,7 @@ def _run_chunk(
     runs: int,
     key: tuple[int, int, int],
     fixed: dict[str, Any],
+    keep: tuple[str, ...] | None = None,
 ) -> dict[str, Any]:
     """Play cells ``key[1]:key[2]`` and return their per-run fields (cells, runs, ...)."""
     entropy, a, b = key
@@ -427,6 +474,11 @@ def _run_chunk(
         result = method(env, runs=runs, rng=rng, **fixed, **cell)
         per_run, static = _split(result, runs)
         per_run = {k: v[None] for k, v in per_run.items()}
+    if keep is not None:
+        missing = [name for name in keep if name not in per_run]
+        if missing:
+            raise ValueError(f"fields: {', '.join(missing)} is not a per-run field of the result")
+        per_run = {name: per_run[name] for name in keep}
     static["params"] = {k: v for k, v in static.get("params", {}).items() if k not in cells[0]}
     return {"per_run": per_run, "static": static, "type": _qualified_name(type(result))}
 

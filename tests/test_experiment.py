@@ -104,6 +104,22 @@ def test_an_interrupted_sweep_keeps_its_finished_chunks(walk, pi, tmp_path, monk
     np.testing.assert_array_equal(study(walk, pi, store=store)["V"], study(walk, pi)["V"])
 
 
+def test_fields_keeps_only_the_named_fields_with_the_same_numbers(walk, pi, tmp_path):
+    whole = study(walk, pi)
+    kept = study(walk, pi, fields=["returns", "V"], store=tmp_path / "kept")
+    assert sorted(kept.fields) == ["V", "returns"]
+    np.testing.assert_array_equal(kept["returns"], whole["returns"])
+    np.testing.assert_array_equal(kept["V"], whole["V"])
+    stored = [chunk.read_bytes() for chunk in (tmp_path / "kept").glob("chunk-*")]
+    assert stored and all(b"history" not in chunk for chunk in stored)  # dropped in the worker
+    with pytest.raises(KeyError, match="no per-run field 'history'"):
+        kept["history"]
+    with pytest.raises(ValueError, match=r"cell\(\) rebuilds the whole PredictionResult"):
+        kept.cell(lam=0.8, alpha=0.1)
+    with pytest.raises(ValueError, match=r"holds a different sweep .*fields"):
+        study(walk, pi, fields=["returns"], store=tmp_path / "kept")
+
+
 @pytest.mark.parametrize(
     ("change", "what"),
     [({"runs": 5}, "runs"), ({"rng": 8}, "entropy"), ({"grid": {"lam": [0.0]}}, "grid")],
@@ -169,6 +185,8 @@ def test_a_dask_cluster_gives_the_serial_numbers(walk, pi):
         ({"grid": {"episodes": [1, 2]}}, "episodes is both swept and fixed"),
         ({"grid": [{"alpha": 0.1}, {"lam": 0.5}]}, "same parameters"),
         ({"runs": 0}, "runs"),
+        ({"fields": ["return"]}, "no field 'return' .*did you mean 'returns'"),
+        ({"fields": []}, "fields is empty"),
     ],
 )
 def test_bad_studies_are_refused_before_any_run(walk, pi, options, message):

@@ -128,6 +128,7 @@ def step_size_sweep(
         runs=runs,
         rng=rng,
         chunk=SETTINGS_PER_CALL * len(rest),
+        fields=["history"],
         policy=policy,
         episodes=episodes,
         **params,

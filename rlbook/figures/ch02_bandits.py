@@ -367,6 +367,7 @@ def parameter_study(*, rng: RNGLike = None, runs: int = 2000, steps: int = 1000)
             runs=runs,
             rng=stream,
             chunk=grid.size,
+            fields=["rewards"],
             steps=steps,
             **fixed,
         )

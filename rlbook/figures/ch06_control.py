@@ -325,7 +325,14 @@ def _alpha_study(
     as many to a lockstep call as make about 2000 runs (a cell with more runs plays alone).
     """
     study = experiment.sweep(
-        method, mdp, grid={"alpha": alphas}, runs=runs, rng=rng, episodes=episodes, epsilon=EPSILON
+        method,
+        mdp,
+        grid={"alpha": alphas},
+        runs=runs,
+        rng=rng,
+        fields=["returns"],
+        episodes=episodes,
+        epsilon=EPSILON,
     )
     returns: np.ndarray = study["returns"]
     return returns
