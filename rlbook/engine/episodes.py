@@ -4,7 +4,8 @@ A learning algorithm with ``runs=R`` keeps R independent copies of its estimates
 independent streams of episodes. :class:`Episodes` steps all of them with one call of the
 simulator per time step, and lets each run finish an episode and start its next one on its own
 tick, while the others carry on (DESIGN.md). The cost of ``E`` episodes is then the longest
-run's total number of steps, not the sum over episodes of the longest episode.
+run's total number of steps, not the sum over episodes of the longest episode; a loop that
+calls :meth:`Episodes.drop_finished` also stops stepping the runs that are done.
 
 The simulator is anything with one of the batched protocols of :mod:`rlbook._typing`:
 ``reset(rng, size) -> states`` and ``step(s, a, rng) -> Step(next_state, reward,
@@ -138,6 +139,7 @@ class Episodes:
         )
         self.rng = rng
         self.run = np.arange(self.runs)
+        self.ids = np.arange(self.runs)  # the run each slot plays (see drop_finished)
         self.s = np.asarray(env.reset(rng, size=self.runs))
         self.episode = np.zeros(self.runs, dtype=np.int64)
         self.t = np.zeros(self.runs, dtype=np.int64)
@@ -197,7 +199,7 @@ class Episodes:
         done = ended & active
         if done.any():
             runs = done.nonzero()[0]
-            cell = runs * self.episodes + episode[runs]  # [run, episode] of the flat records
+            cell = self.ids[runs] * self.episodes + episode[runs]  # [run, episode] of the records
             self.returns.reshape(-1)[cell] = self._G[runs]
             self.lengths.reshape(-1)[cell] = self.t[runs]
             self.truncated.reshape(-1)[cell] = truncated[runs]
@@ -216,6 +218,34 @@ class Episodes:
         else:
             self.s = _restart(self.env, s_next, runs, self.rng)
         return Transition(s, a, r, s_next, terminated, done, active, episode, t)
+
+    def drop_finished(self) -> np.ndarray | None:
+        """Stop stepping the runs that have played all their episodes, once half of them have.
+
+        A run that has finished idles until the slowest one finishes: in a call of many runs
+        (a packed sweep) that is about half the work. When at most half of the slots are
+        still active, the loop keeps only those: its per-run arrays shrink, ``run`` is
+        ``arange`` of the new size, and ``ids`` says which run each slot plays (the records
+        are kept by run). The caller must slice its own per-run state with the returned
+        slots. Copies of a gymnasium environment are never dropped.
+
+        Returns
+        -------
+        ndarray of int or None
+            The slots kept (indices into the arrays before the call), or None when nothing
+            was dropped.
+        """
+        slots = self.run.size
+        active = int(np.count_nonzero(self._active))
+        if self._stateful is not None or not self._running or active > slots // 2 or slots < 64:
+            return None
+        keep = self._active.nonzero()[0]
+        self.ids, self.s, self.t = self.ids[keep], self.s[keep], self.t[keep]
+        self.episode, self._G = self.episode[keep], self._G[keep]
+        self.run = np.arange(keep.size)
+        self._active = readonly(np.ones(keep.size, dtype=bool))
+        self._none = readonly(np.zeros(keep.size, dtype=bool))
+        return keep
 
     def _simulate(self, s: np.ndarray, a: np.ndarray) -> Step:
         """``env.step(s, a, rng)``; a FiniteMDP's batch is checked at once, then sampled."""

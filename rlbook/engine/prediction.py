@@ -89,6 +89,9 @@ class PredictionLoop:
         self.history[:, 0] = self.V
         self.lockstep = self.setup.episodes_loop()
         self.run = self.lockstep.run
+        self._V_all = self.V  # every run's values: V is the rows of the runs still stepped
+        self._ids = self.lockstep.ids
+        self.kept: np.ndarray | None = None  # the slots the last compact() kept
 
     @property
     def running(self) -> bool:
@@ -118,7 +121,51 @@ class PredictionLoop:
             The step just taken and learned from.
         """
         if step.done.any():
-            self.history[self.run[step.done], step.episode[step.done] + 1] = self.V[step.done]
+            runs = self.lockstep.ids[step.done]
+            self.history[runs, step.episode[step.done] + 1] = self.V[step.done]
+
+    def compact(self) -> bool:
+        """Stop stepping the finished runs once half of them are (:meth:`Episodes.drop_finished`).
+
+        Call it after :meth:`record`. When it returns True, ``V``, ``run``, ``gamma`` and the
+        policy hold only the runs still playing, and the method must slice its own per-run
+        state (traces, buffers, per-run hyperparameters) with :meth:`keep`.
+
+        Returns
+        -------
+        bool
+            Whether runs were dropped.
+        """
+        keep = self.lockstep.drop_finished()
+        if keep is None:
+            return False
+        self._V_all[self._ids] = self.V  # the finished runs' final values
+        self._ids = self.lockstep.ids
+        self.V = self.V[keep]
+        self.run = self.lockstep.run
+        self.gamma = self.keep(self.gamma)
+        if self.policy.ndim == 3:  # one policy per run
+            self.policy, self._cumulative = self.policy[keep], self._cumulative[keep]
+        self.kept = keep
+        return True
+
+    def keep(self, value: Any) -> Any:
+        """A per-run value (an array with a leading runs axis) cut to the runs kept; a number as is.
+
+        Parameters
+        ----------
+        value : number or ndarray
+            A hyperparameter as :meth:`Setup.per_run` gives it (one number, or one per run),
+            or per-run state of shape (runs, ...).
+
+        Returns
+        -------
+        number or ndarray
+            ``value[kept]``, or ``value`` itself when it is one number.
+        """
+        if np.ndim(value) == 0 or self.kept is None:
+            return value
+        return value[self.kept]
 
     def result(self, method: str, params: dict) -> PredictionResult:
         """Package the estimates and the loop's records.
@@ -134,9 +181,10 @@ class PredictionLoop:
         -------
         PredictionResult
         """
-        params = {**params, "gamma": self.gamma}
+        self._V_all[self._ids] = self.V
+        params = {**params, "gamma": self.setup.gamma}
         return _learn.prediction_result(
-            method, params, self.V, self.history, self.lockstep, self.setup
+            method, params, self._V_all, self.history, self.lockstep, self.setup
         )
 
 

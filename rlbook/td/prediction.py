@@ -137,6 +137,7 @@ def prediction(
     decay = as_column(gamma * lam)  # gamma lam (of each run), for the rows of z
     z = np.zeros_like(V) if np.any(lam > 0) else None
     step_to = np.zeros_like(V) if offline else V  # where the increments go
+    params = {"alpha": alpha, "lam": lam, "trace": trace, "offline": bool(offline)}
     with quiet():
         while loop.running:
             step = loop.step()  # A ~ pi(. | S); take A, observe R, S'
@@ -154,7 +155,11 @@ def prediction(
                 V[step.done] += step_to[step.done]
                 step_to[step.done] = 0.0
             loop.record(step)
-    params = {"alpha": alpha, "lam": lam, "trace": trace, "offline": bool(offline)}
+            if loop.compact():  # the finished runs are no longer stepped: cut their state
+                V, run, gamma = loop.V, loop.run, loop.gamma
+                alpha, decay = loop.keep(alpha), loop.keep(decay)
+                z = None if z is None else loop.keep(z)
+                step_to = loop.keep(step_to) if offline else V
     return loop.result("prediction", params)
 
 
@@ -245,6 +250,7 @@ def n_step_prediction(
     # sums P (of R_1 .. R_{t+1}, kept for the last N + 1 ticks): O(1) per run, whatever n.
     undiscounted = np.ndim(gamma) == 0 and gamma == 1
     P, P_buf = np.zeros(run.size), np.zeros((run.size, N + 1))
+    params = {"n": n, "alpha": alpha}
     tick = 0
     with quiet():
         while loop.running:
@@ -266,7 +272,12 @@ def n_step_prediction(
                 _n_step_tail(V, step, S_buf, R_buf, tick, gamma, alpha, n_)
             loop.record(step)
             tick += 1
-    return loop.result("n_step_prediction", {"n": n, "alpha": alpha})
+            if loop.compact():  # the finished runs are no longer stepped: cut their state
+                V, run, gamma = loop.V, loop.run, same_for_all(loop.gamma)
+                alpha, n_, gamma_n = loop.keep(alpha), loop.keep(n_), loop.keep(gamma_n)
+                S_buf, R_buf, P, P_buf = (loop.keep(x) for x in (S_buf, R_buf, P, P_buf))
+                weights = loop.keep(weights) if weights.ndim == 2 else weights
+    return loop.result("n_step_prediction", params)
 
 
 def _n_step_weights(gamma: Any, n: Any, N: int) -> tuple[np.ndarray, Any]:
@@ -400,6 +411,7 @@ def lambda_return_prediction(
     V, run, gamma = loop.V, loop.run, loop.gamma
     S = V.shape[1]
     steps = _EpisodeSteps(run.size)
+    params = {"lam": lam, "alpha": alpha}
     with quiet():
         while loop.running:
             step = loop.step()
@@ -421,7 +433,11 @@ def lambda_return_prediction(
                 row, col = np.nonzero(in_episode)
                 apply_in_order(V, ended[row], s[row, col], G[row, col], alpha)
             loop.record(step)
-    return loop.result("lambda_return_prediction", {"lam": lam, "alpha": alpha})
+            if loop.compact():  # the finished runs are no longer stepped: cut their state
+                V, run, gamma = loop.V, loop.run, loop.gamma
+                alpha, lam = loop.keep(alpha), loop.keep(lam)
+                steps.keep(loop.kept)
+    return loop.result("lambda_return_prediction", params)
 
 
 class _EpisodeSteps:
@@ -448,6 +464,11 @@ class _EpisodeSteps:
         cell = self.run * width + step.t  # [run, t] in the flat arrays (faster than 2-d indexing)
         for key, b in self.arrays.items():
             b.reshape(-1)[cell] = getattr(step, key)
+
+    def keep(self, slots: np.ndarray | None) -> None:
+        """Keep only the runs at ``slots`` (after :meth:`PredictionLoop.compact`)."""
+        self.arrays = {key: b[slots] for key, b in self.arrays.items()}
+        self.run = np.arange(next(iter(self.arrays.values())).shape[0])
 
     def of(self, runs: np.ndarray, width: int) -> tuple[np.ndarray, ...]:
         """The first ``width`` steps of the episodes of ``runs``: (S_t, R_{t+1}, S_{t+1})."""
@@ -555,6 +576,7 @@ def true_online_prediction(
     decay = as_column(gamma * lam)  # gamma lam (of each run), for the rows of z
     z = np.zeros_like(V)
     V_old = np.zeros(run.size)
+    params = {"lam": lam, "alpha": alpha}
     with quiet():
         while loop.running:
             step = loop.step()
@@ -567,4 +589,8 @@ def true_online_prediction(
             V_old = np.where(step.done, 0.0, v_next)
             z[step.done] = 0.0
             loop.record(step)
-    return loop.result("true_online_prediction", {"lam": lam, "alpha": alpha})
+            if loop.compact():  # the finished runs are no longer stepped: cut their state
+                V, run, gamma = loop.V, loop.run, loop.gamma
+                alpha, decay = loop.keep(alpha), loop.keep(decay)
+                z, V_old = loop.keep(z), loop.keep(V_old)
+    return loop.result("true_online_prediction", params)
