@@ -191,11 +191,11 @@ def n_step_prediction(
     is TD(0), and n >= the episode's length is constant-alpha Monte Carlo. A truncated episode
     (``max_steps``) bootstraps these last targets from V(S_T) as it is when the episode is cut.
 
-    The states and rewards of the last n steps live in circular buffers of shape (runs, n)
-    indexed by the lockstep tick, so the n-step return of every run is one matrix-vector
-    product (with gamma = 1, a difference of running sums of the rewards); the pending
-    updates of the runs whose episode ended are computed together. With n per run the
-    buffers hold the largest n steps, and each run weighs its own last n.
+    The states and rewards of the last n steps live in circular buffers of shape (n, runs)
+    indexed by the lockstep tick (a tick writes one contiguous row), so the n-step return of
+    every run is one matrix-vector product (with gamma = 1, a difference of running sums of
+    the rewards); the pending updates of the runs whose episode ended are computed together.
+    With n per run the buffers hold the largest n steps, and each run weighs its own last n.
 
     Parameters
     ----------
@@ -243,29 +243,29 @@ def n_step_prediction(
     V, run = loop.V, loop.run
     gamma, n_ = same_for_all(loop.gamma), same_for_all(n)  # shared: one vector of weights
     N = int(np.max(n_))  # the buffers hold the last N steps, N the largest n
-    S_buf = np.zeros((run.size, N), dtype=np.int64)  # S_t and R_{t+1} of tick k: slot k % N
-    R_buf = np.zeros((run.size, N))
+    S_buf = np.zeros((N, run.size), dtype=np.int64)  # S_t and R_{t+1} of tick k: row k % N
+    R_buf = np.zeros((N, run.size))
     weights, gamma_n = _n_step_weights(gamma, n_, N)
     # With gamma = 1 the sum of the last n rewards is a difference of the episode's running
     # sums P (of R_1 .. R_{t+1}, kept for the last N + 1 ticks): O(1) per run, whatever n.
     undiscounted = np.ndim(gamma) == 0 and gamma == 1
-    P, P_buf = np.zeros(run.size), np.zeros((run.size, N + 1))
+    P, P_buf = np.zeros(run.size), np.zeros((N + 1, run.size))
     params = {"n": n, "alpha": alpha}
     tick = 0
     with quiet():
         while loop.running:
             step = loop.step()
-            S_buf[:, tick % N], R_buf[:, tick % N] = step.s, step.r
+            S_buf[tick % N], R_buf[tick % N] = step.s, step.r
             if undiscounted:
                 P = np.where(step.t == 0, 0.0, P) + step.r
-                P_buf[:, tick % (N + 1)] = P
-                P_tau = np.where(step.t >= n_, P_buf[run, (tick - n_) % (N + 1)], 0.0)
+                P_buf[tick % (N + 1)] = P
+                P_tau = np.where(step.t >= n_, P_buf[(tick - n_) % (N + 1), run], 0.0)
                 rewards = P - P_tau  # R_{tau+1} + ... + R_{t+1}
             else:
                 start = N - 1 - tick % N  # discount: gamma^(n-1-m) at the slot of age m < n
-                rewards = weighted_sums(R_buf, weights[..., start : start + N])
+                rewards = weighted_sums(R_buf.T, weights[..., start : start + N])
             G = rewards + gamma_n * ~step.terminated * V[run, step.s_next]
-            s_tau = S_buf[run, (tick + 1 - n_) % N]  # S_tau, tau = t - n + 1
+            s_tau = S_buf[(tick + 1 - n_) % N, run]  # S_tau, tau = t - n + 1
             delta = np.where(step.active & (step.t >= n_ - 1), G - V[run, s_tau], 0.0)
             V[run, s_tau] += alpha * delta
             if N > 1 and step.done.any():
@@ -275,7 +275,8 @@ def n_step_prediction(
             if loop.compact():  # the finished runs are no longer stepped: cut their state
                 V, run, gamma = loop.V, loop.run, same_for_all(loop.gamma)
                 alpha, n_, gamma_n = loop.keep(alpha), loop.keep(n_), loop.keep(gamma_n)
-                S_buf, R_buf, P, P_buf = (loop.keep(x) for x in (S_buf, R_buf, P, P_buf))
+                S_buf, R_buf = S_buf[:, loop.kept], R_buf[:, loop.kept]
+                P, P_buf = loop.keep(P), P_buf[:, loop.kept]
                 weights = loop.keep(weights) if weights.ndim == 2 else weights
     return loop.result("n_step_prediction", params)
 
@@ -314,14 +315,14 @@ def _n_step_tail(
     width = int(pending.max())  # the most pending updates of any of them
     if width == 0:
         return
-    slots = (tick - width + 1 + np.arange(width)) % S_buf.shape[1]  # oldest first
+    slots = (tick - width + 1 + np.arange(width)) % S_buf.shape[0]  # oldest first
     bootstrap = np.where(step.terminated[ended], 0.0, V[ended, step.s_next[ended]])
     gamma = take_runs(gamma, ended)
-    c = R_buf[ended[:, None], slots]
+    c = R_buf[slots[None, :], ended[:, None]]
     c[:, -1] += gamma * bootstrap
     G = backward_sum(c, as_column(gamma))
     row, col = np.nonzero(np.arange(width) >= width - pending[:, None])  # the pending ones
-    apply_in_order(V, ended[row], S_buf[ended[row], slots[col]], G[row, col], alpha)
+    apply_in_order(V, ended[row], S_buf[slots[col], ended[row]], G[row, col], alpha)
 
 
 @shared_docs
