@@ -495,6 +495,16 @@ class Behaviour:
         """
         return epsilon_at(self.epsilon, episode, runs)
 
+    def keep(self, slots: np.ndarray) -> None:
+        """Keep the exploration rates of the runs at ``slots`` (after a loop dropped runs).
+
+        Parameters
+        ----------
+        slots : ndarray of int
+            The runs kept, as :meth:`Episodes.drop_finished` returns them.
+        """
+        self.epsilon = keep_runs(self.epsilon, slots)
+
     def __call__(
         self, q: np.ndarray, s: np.ndarray, episode: np.ndarray, runs: np.ndarray | None = None
     ) -> np.ndarray:
@@ -504,6 +514,78 @@ class Behaviour:
         """
         eps = epsilon_at(self.epsilon, episode, runs)
         return choose_epsilon_greedy(q, self.mask(s), eps, self.rng)
+
+
+def keep_runs(value: Any, slots: np.ndarray) -> Any:
+    """A per-run value cut to the runs at ``slots``; a number or a schedule as it is.
+
+    Parameters
+    ----------
+    value : number, ndarray with a leading runs axis, or callable
+        A hyperparameter as :meth:`Setup.per_run` gives it, or per-run state.
+    slots : ndarray of int
+        The runs kept (:meth:`Episodes.drop_finished`).
+
+    Returns
+    -------
+    Any
+        ``value[slots]``, or ``value`` itself.
+    """
+    return value if callable(value) or np.ndim(value) == 0 else value[slots]
+
+
+class Dropping:
+    """Every run's table while a control loop stops stepping its finished runs.
+
+    The loop's ``Table`` holds the runs still stepped; :meth:`drop` writes the rows of the
+    runs that are done into the table of all runs and returns the kept slots (or None);
+    :meth:`table` gives every run's values at the end.
+
+    Parameters
+    ----------
+    loop : Episodes
+        The lockstep loop.
+    Q : Table
+        The action values of every run, before the loop starts.
+    """
+
+    def __init__(self, loop: Any, Q: Table):
+        self.loop, self.all, self.ids = loop, Q.values, loop.ids
+
+    def drop(self, Q: Table) -> np.ndarray | None:
+        """Drop the finished runs if half of them are (:meth:`Episodes.drop_finished`).
+
+        Parameters
+        ----------
+        Q : Table
+            The loop's current tables.
+
+        Returns
+        -------
+        ndarray of int or None
+            The slots kept: the caller cuts ``Q`` and its per-run state with them.
+        """
+        slots = self.loop.drop_finished()
+        if slots is not None:
+            self.all[self.ids] = Q.values
+            self.ids = self.loop.ids
+        return slots
+
+    def table(self, Q: Table) -> np.ndarray:
+        """Every run's values, with the loop's current tables ``Q`` written in.
+
+        Parameters
+        ----------
+        Q : Table
+            The loop's current tables.
+
+        Returns
+        -------
+        ndarray, shape (runs, S, A)
+            The action values of every run.
+        """
+        self.all[self.ids] = Q.values
+        return self.all
 
 
 def max_value(q: np.ndarray, mask: np.ndarray | None) -> np.ndarray:

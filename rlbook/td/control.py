@@ -136,6 +136,7 @@ def _sarsa(
     Q = TracedTable(Q0) if traces else Table(Q0)
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
+    dropping = None if isinstance(Q, TracedTable) else _learn.Dropping(loop, Q)
     a = behave(Q.rows(loop.s), loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
     while loop.running:
         step = loop.step(a)  # take A, observe R, S' (for every run at once)
@@ -152,7 +153,12 @@ def _sarsa(
         else:
             Q.add(S, A, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
         a = _learn.first_actions(a_next, Q, behave, loop, step, q)  # S <- S'; A <- A'
-    return Q.table(), loop
+        kept = None if dropping is None else dropping.drop(Q)
+        if kept is not None:  # the finished runs are no longer stepped: cut their state
+            Q, a = Table(Q.values[kept]), a[kept]
+            alpha, gamma = _learn.keep_runs(alpha, kept), _learn.keep_runs(gamma, kept)
+            behave.keep(kept)
+    return (Q.table() if dropping is None else dropping.table(Q)), loop
 
 
 # ---------------------------------------------------------------------- Q-learning, Expected Sarsa
@@ -189,6 +195,8 @@ def _off_policy_control(
     Q = Table(_learn.initial_table("initial", initial, (env.n_states, env.n_actions), setup.runs))
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
+    params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
+    dropping = _learn.Dropping(loop, Q)
     while loop.running:
         q = Q.rows(loop.s)  # Q(S, .)
         a = behave(q, loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
@@ -198,8 +206,12 @@ def _off_policy_control(
         target = R + gamma * ~step.terminated * v_next  # v_next: max_a Q(S', a), or E_pi Q(S', .)
         delta = target - Q.pick(q, a)
         Q.add(S, A, alpha * delta * step.active)  # Q(S, A) <- Q(S, A) + alpha delta
-    params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
-    return _learn.control_result(name, params, Q.table(), loop, setup)
+        kept = dropping.drop(Q)
+        if kept is not None:  # the finished runs are no longer stepped: cut their state
+            Q = Table(Q.values[kept])
+            alpha, gamma = _learn.keep_runs(alpha, kept), _learn.keep_runs(gamma, kept)
+            behave.keep(kept)
+    return _learn.control_result(name, params, dropping.table(Q), loop, setup)
 
 
 def _max_value(q: np.ndarray, mask: np.ndarray | None, epsilon: np.ndarray | float) -> np.ndarray:

@@ -89,3 +89,67 @@ def test_dropping_runs_does_not_change_the_estimates_in_distribution(name, monke
     with_drop, without = error
     se = np.sqrt(with_drop.var(ddof=1) / with_drop.size + without.var(ddof=1) / without.size)
     assert abs(with_drop.mean() - without.mean()) < 4 * se
+
+
+# ---------------------------------------------------------------------- control loops
+CLIFF = rl.envs.make("cliff-walking")
+CONTROL = {
+    "sarsa": rl.td.sarsa,
+    "q_learning": rl.td.q_learning,
+    "expected_sarsa": rl.td.expected_sarsa,
+}
+
+
+@pytest.mark.parametrize("name", CONTROL)
+def test_control_loops_keep_every_runs_table_and_records_across_drops(name, drops):
+    # half the runs learn with a tiny step size: their tables stay at the initial -1, the
+    # others' move far from it, whichever slots the runs had when they were dropped
+    alpha = np.tile([1e-6, 0.5], 150)
+    result = CONTROL[name](CLIFF, episodes=20, alpha=alpha, epsilon=0.1, runs=300, rng=4,
+                           initial=-1.0)  # fmt: skip
+    assert drops
+    assert np.all(np.isfinite(result.returns)) and np.all(result.lengths > 0)
+    still = np.abs(result.Q[0::2] + 1.0).max(axis=(1, 2))
+    moved = np.abs(result.Q[1::2] + 1.0).max(axis=(1, 2))
+    assert still.max() < 0.01 and moved.min() > 1.0
+
+
+@pytest.mark.parametrize("name", CONTROL)
+def test_control_one_value_per_run_is_the_one_value_bit_for_bit_across_drops(name, drops):
+    scalar = CONTROL[name](CLIFF, episodes=20, alpha=0.5, epsilon=0.1, runs=200, rng=6)
+    per_run = CONTROL[name](
+        CLIFF, episodes=20, alpha=np.full(200, 0.5), epsilon=np.full(200, 0.1), runs=200, rng=6
+    )
+    assert drops
+    np.testing.assert_array_equal(per_run.Q, scalar.Q)
+    np.testing.assert_array_equal(per_run.returns, scalar.returns)
+
+
+@pytest.mark.parametrize("name", CONTROL)
+def test_control_returns_are_the_same_in_distribution_with_and_without_drops(name, monkeypatch):
+    means = []
+    for drop in (True, False):
+        if not drop:
+            monkeypatch.setattr(engine_episodes.Episodes, "drop_finished", lambda self: None)
+        result = CONTROL[name](CLIFF, episodes=50, alpha=0.5, epsilon=0.1, runs=1000, rng=9)
+        means.append(result.returns.mean(axis=1))
+    with_drop, without = means
+    se = np.sqrt(with_drop.var(ddof=1) / with_drop.size + without.var(ddof=1) / without.size)
+    assert abs(with_drop.mean() - without.mean()) < 4 * se
+
+
+@pytest.mark.parametrize("name", CONTROL)
+def test_a_dropped_runs_table_is_the_table_of_that_run_played_alone(name, drops):
+    # greedy (epsilon = 0) on the deterministic cliff from distinct initial values: each run's
+    # episodes depend only on its own step size, so every run of the batch must end with the
+    # table of the same run played alone, however often the batch dropped finished runs
+    Q0 = np.random.default_rng(42).uniform(-1.0, 0.0, (CLIFF.n_states, CLIFF.n_actions))
+    alphas = np.tile([0.1, 0.3, 0.5, 0.9], 32)
+    options = dict(episodes=30, epsilon=0.0, initial=Q0, max_steps=500)
+    batch = CONTROL[name](CLIFF, alpha=alphas, runs=alphas.size, rng=0, **options)
+    assert len(drops) >= 1
+    for k, alpha in enumerate(alphas[:4]):
+        alone = CONTROL[name](CLIFF, alpha=alpha, rng=1, **options)
+        for run in range(k, alphas.size, 4):
+            np.testing.assert_allclose(batch.Q[run], alone.Q, rtol=0, atol=1e-12)
+            np.testing.assert_array_equal(batch.lengths[run], alone.lengths)
