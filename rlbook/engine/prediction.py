@@ -234,6 +234,43 @@ def backward_sum(c: np.ndarray, beta: float | np.ndarray) -> np.ndarray:
     return y
 
 
+def backward_sum_segments(c: np.ndarray, beta: Any, left: np.ndarray) -> np.ndarray:
+    """:func:`backward_sum` of every segment of a flat array: y_t = c_t + beta y_{t+1}.
+
+    The segments (episodes, one after another) need no padding: ``left[t]`` is the number of
+    elements of t's segment after t, and a pass with offset d adds beta^d y_{t+d} only where
+    ``left[t] >= d``. Where :func:`backward_sum` would add the zeros of a padded row, this
+    adds nothing, so the two give the same numbers.
+
+    Parameters
+    ----------
+    c : ndarray, shape (n,)
+        The terms c_t of every segment, in order.
+    beta : float or ndarray of shape (n,)
+        The factor (of each element), in [0, 1].
+    left : ndarray of int, shape (n,)
+        How many elements of its segment follow each one.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The discounted sums y_t, each within its segment.
+
+    Examples
+    --------
+    >>> backward_sum_segments(np.ones(5), 0.5, np.array([2, 1, 0, 1, 0])).tolist()
+    [1.75, 1.5, 1.0, 1.5, 1.0]
+    """
+    y = np.array(c, dtype=float)
+    d, beta_d = 1, beta
+    while y.size and d <= left.max():
+        inside = left[:-d] >= d
+        factor = beta_d if np.ndim(beta_d) == 0 else beta_d[:-d]
+        y[:-d] += np.where(inside, factor * y[d:], 0.0)
+        d, beta_d = 2 * d, beta_d * beta_d
+    return y
+
+
 def apply_in_order(
     V: np.ndarray, run: np.ndarray, s: np.ndarray, G: np.ndarray, alpha: float | np.ndarray
 ) -> None:

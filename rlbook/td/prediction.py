@@ -37,7 +37,13 @@ from rlbook._docs import shared_docs
 from rlbook._validation import RNGLike, as_column, take_runs
 from rlbook.engine.episodes import Transition
 from rlbook.engine.learn import same_for_all, weighted_sums
-from rlbook.engine.prediction import PredictionLoop, apply_in_order, backward_sum, quiet
+from rlbook.engine.prediction import (
+    PredictionLoop,
+    apply_in_order,
+    backward_sum,
+    backward_sum_segments,
+    quiet,
+)
 from rlbook.engine.traces import bump, check_trace
 from rlbook.results import PredictionResult
 
@@ -420,19 +426,14 @@ def lambda_return_prediction(
             if not step.done.any():
                 continue
             ended = step.done.nonzero()[0]
-            s, G, in_episode = _lambda_returns(
-                V, steps, step, ended, take_runs(gamma, ended), take_runs(lam, ended)
-            )
+            k, s, G = _lambda_returns(V, steps, step, ended, gamma, lam)
             if summed:  # every increment from the V of the episode's start, added together
-                a = as_column(take_runs(alpha, ended))
-                increment = np.where(in_episode, a * (G - V[ended[:, None], s]), 0.0)
-                key = np.arange(ended.size)[:, None] * S + s
-                V[ended] += np.bincount(
-                    key.ravel(), increment.ravel(), minlength=ended.size * S
-                ).reshape(-1, S)
+                increment = take_runs(alpha, ended[k]) * (G - V[ended[k], s])
+                V[ended] += np.bincount(k * S + s, increment, minlength=ended.size * S).reshape(
+                    -1, S
+                )
             else:  # V(S_t) <- V(S_t) + alpha [G^lambda_t - V(S_t)] for t = 0 .. T-1, in turn
-                row, col = np.nonzero(in_episode)
-                apply_in_order(V, ended[row], s[row, col], G[row, col], alpha)
+                apply_in_order(V, ended[k], s, G, alpha)
             loop.record(step)
             if loop.compact():  # the finished runs are no longer stepped: cut their state
                 V, run, gamma = loop.V, loop.run, loop.gamma
@@ -471,9 +472,10 @@ class _EpisodeSteps:
         self.arrays = {key: b[slots] for key, b in self.arrays.items()}
         self.run = np.arange(next(iter(self.arrays.values())).shape[0])
 
-    def of(self, runs: np.ndarray, width: int) -> tuple[np.ndarray, ...]:
-        """The first ``width`` steps of the episodes of ``runs``: (S_t, R_{t+1}, S_{t+1})."""
-        return tuple(self.arrays[key][runs, :width] for key in self.KEYS)
+    def at(self, runs: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(S_t, R_{t+1}, S_{t+1}) of step ``t[i]`` of run ``runs[i]``, for every i."""
+        cell = runs * self.arrays["r"].shape[1] + t
+        return tuple(self.arrays[key].reshape(-1).take(cell) for key in self.KEYS)
 
 
 def _lambda_returns(
@@ -484,21 +486,25 @@ def _lambda_returns(
     gamma: Any,
     lam: Any,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(S_t, G^lambda_t, in-episode mask) of the episodes that ended at ``step``.
+    """(k, S_t, G^lambda_t) of every step of the episodes that ended at ``step``, in order.
 
-    Each of shape (ended, longest): G^lambda_t = c_t + gamma lam G^lambda_{t+1} with
-    c_t = R_{t+1} + gamma (1 - lam) V(S_{t+1}), and G^lambda_T = V(S_T) folded into c_{T-1}.
-    ``gamma`` and ``lam`` are numbers, or one per ended run.
+    The steps of episode ``k`` (that of run ``ended[k]``) follow each other, t = 0 .. T-1:
+    G^lambda_t = c_t + gamma lam G^lambda_{t+1} with c_t = R_{t+1} + gamma (1 - lam)
+    V(S_{t+1}), and G^lambda_T = V(S_T) folded into c_{T-1}. ``gamma`` and ``lam`` are
+    numbers, or one per run.
     """
-    gamma, lam = as_column(gamma), as_column(lam)
     T = step.t[ended] + 1
-    s, r, s_next = steps.of(ended, int(T.max()))
-    in_episode = np.arange(s.shape[1]) < T[:, None]
-    last = np.arange(s.shape[1]) == T[:, None] - 1
-    v_next = np.where(last & step.terminated[ended, None], 0.0, V[ended[:, None], s_next])
-    c = np.where(in_episode, r + gamma * (1 - lam) * v_next, 0.0)
+    k = np.repeat(np.arange(ended.size), T)  # the episode of each step
+    t = np.arange(T.sum()) - np.repeat(np.cumsum(T) - T, T)  # its time in the episode
+    left = T[k] - 1 - t  # how many steps of the episode follow it
+    run = ended[k]
+    s, r, s_next = steps.at(run, t)
+    last = left == 0
+    v_next = np.where(last & step.terminated[run], 0.0, V[run, s_next])
+    gamma, lam = take_runs(gamma, run), take_runs(lam, run)
+    c = r + gamma * (1 - lam) * v_next
     c[last] += (gamma * lam * v_next)[last]
-    return s, backward_sum(c, gamma * lam), in_episode
+    return k, s, backward_sum_segments(c, gamma * lam, left)
 
 
 @shared_docs
