@@ -1,9 +1,11 @@
 """What the TD prediction methods share: their lockstep loop and two vectorised recurrences.
 
 :class:`PredictionLoop` draws A ~ pi(S) for every run, steps the lockstep loop, and keeps the
-value tables and their per-episode history; :func:`backward_sum` and :func:`apply_in_order`
-are the pieces that let the methods which look at a whole stretch of an episode (n-step TD,
-the lambda-return) do it for all the runs whose episode just ended at once.
+value tables and their per-episode history; :func:`backward_sum` (and
+:func:`backward_sum_segments`, its form for episodes laid end to end) and
+:func:`apply_in_order` are the pieces that let the methods which look at a whole stretch of
+an episode (n-step TD, the lambda-return) do it for all the runs whose episode just ended at
+once.
 """
 
 from __future__ import annotations
