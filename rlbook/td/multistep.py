@@ -35,6 +35,11 @@ class _Window:
         self.width = n + 1
         self.row0 = np.arange(runs) * self.width
 
+    def keep(self, slots: np.ndarray) -> None:
+        """Keep only the runs at ``slots`` (after the loop dropped its finished runs)."""
+        self.x = self.x[slots]
+        self.row0 = np.arange(slots.size) * self.width
+
     def base(self, runs: np.ndarray | None) -> np.ndarray:
         """The flat index of column 0 of every run (or of ``runs``)."""
         return self.row0 if runs is None else runs * self.width
@@ -137,6 +142,8 @@ def n_step_sarsa(
     S, A, R = (_Window(setup.runs, N, dtype) for dtype in (np.int64, np.int64, float))
     powers = _powers(gamma, n_, N)  # gamma^0, ..., gamma^N (0 past each run's own n)
     discount, gamma_n = powers[..., :N], _gamma_power(gamma, n_)
+    params = {"n": n, "alpha": alpha, "epsilon": epsilon, "gamma": setup.gamma}
+    dropping = _learn.Dropping(loop, Q)
     a = behave(Q.rows(loop.s), loop.s, loop.episode)
     while loop.running:
         step = loop.step(a)
@@ -156,8 +163,19 @@ def n_step_sarsa(
                 Q, S, A, R, step, a_boot, n=n_, alpha=alpha, gamma=gamma, powers=powers
             )
         a = _learn.first_actions(a_next, Q, behave, loop, step, q)
-    params = {"n": n, "alpha": alpha, "epsilon": epsilon, "gamma": setup.gamma}
-    return _learn.control_result("n_step_sarsa", params, Q.table(), loop, setup)
+        kept = dropping.drop(Q)
+        if kept is not None:  # the finished runs are no longer stepped: cut their state
+            Q, a = Table(Q.values[kept]), a[kept]
+            n_, alpha, gamma, gamma_n = (
+                _learn.keep_runs(x, kept) for x in (n_, alpha, gamma, gamma_n)
+            )
+            if powers.ndim == 2:  # one row of weights per run
+                powers = powers[kept]
+                discount = powers[..., :N]
+            for window in (S, A, R):
+                window.keep(kept)
+            behave.keep(kept)
+    return _learn.control_result("n_step_sarsa", params, dropping.table(Q), loop, setup)
 
 
 def _powers(gamma: Any, n: Any, N: int) -> np.ndarray:

@@ -97,6 +97,7 @@ CONTROL = {
     "sarsa": rl.td.sarsa,
     "q_learning": rl.td.q_learning,
     "expected_sarsa": rl.td.expected_sarsa,
+    "n_step_sarsa": rl.td.n_step_sarsa,  # n = 4
 }
 
 
