@@ -44,6 +44,9 @@ HEADLINES = {
     "bandit": "average reward over the steps",
 }
 
+#: The one per-run field each kind of study keeps (and stores): what its headline is made of.
+KEPT = {"prediction": "history", "learning": "returns", "bandit": "rewards"}
+
 
 def split_grid(
     parser: argparse.ArgumentParser, argv: Sequence[str], taken: Sequence[str]
@@ -490,6 +493,7 @@ def run_sweep(
             store=options.out,
             chunk=options.chunk,
             progress=show_progress(options.show_progress),
+            fields=[KEPT[kind]],
             **given,
             **fixed,
         )

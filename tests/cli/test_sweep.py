@@ -155,3 +155,24 @@ def test_a_bandit_sweep_reports_the_average_reward(cli, tmp_path):
     means = python.mean("rewards").mean(axis=-1)
     printed = [float(line.split()[1]) for line in out.splitlines()[2:4]]
     np.testing.assert_allclose(printed, means, rtol=5e-4)
+
+
+@pytest.mark.parametrize(
+    ("argv", "kept"),
+    [
+        (["td-prediction", *WALK, "--alpha", "0.1,0.4"], "history"),
+        (["q-learning", "--env", "cliff-walking", "--episodes", "5", "--alpha", "0.1,0.5"],
+         "returns"),
+        (["ucb", "--c", "0.5,2", "--steps", "50"], "rewards"),
+    ],
+)  # fmt: skip
+def test_the_store_keeps_only_what_the_table_is_made_of(cli, tmp_path, argv, kept):
+    import pickle
+
+    status, _, err = cli("sweep", *argv, "--runs", 4, "--seed", 2, "--out", tmp_path / "s",
+                         "--no-progress")  # fmt: skip
+    assert status == 0, err
+    chunks = sorted((tmp_path / "s").glob("chunk-*"))
+    assert chunks
+    for chunk in chunks:
+        assert list(pickle.loads(chunk.read_bytes())["per_run"]) == [kept]
