@@ -129,8 +129,8 @@ class PredictionLoop:
     def compact(self) -> bool:
         """Stop stepping the finished runs once half of them are (:meth:`Episodes.drop_finished`).
 
-        Call it after :meth:`record`. When it returns True, ``V``, ``run``, ``gamma`` and the
-        policy hold only the runs still playing, and the method must slice its own per-run
+        Call it after :meth:`record`. When it returns True, ``V``, ``run`` and ``gamma`` hold
+        only the runs still playing, and the method must slice its own per-run
         state (traces, buffers, per-run hyperparameters) with :meth:`keep`.
 
         Returns
@@ -145,9 +145,7 @@ class PredictionLoop:
         self._ids = self.lockstep.ids
         self.V = self.V[keep]
         self.run = self.lockstep.run
-        self.gamma = self.keep(self.gamma)
-        if self.policy.ndim == 3:  # one policy per run
-            self.policy, self._cumulative = self.policy[keep], self._cumulative[keep]
+        self.gamma = self.keep(self.gamma)  # the policy (S, A) is the same for every run
         self.kept = keep
         return True
 
