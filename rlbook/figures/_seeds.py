@@ -27,5 +27,5 @@ def restart_seed(generator: np.random.Generator) -> np.random.SeedSequence:
 
 
 def shared_seed(rng: RNGLike) -> np.random.SeedSequence:
-    """One child seed of ``rng`` that every point of a sweep restarts from."""
+    """One child seed of ``rng``: the seed of a figure's sweeps, or of curves that restart."""
     return restart_seed(children(rng, 1)[0])
