@@ -188,6 +188,42 @@ class PredictionLoop:
         )
 
 
+class Entries:
+    """One entry of a per-run table for every run: ``Entries(V)[s]`` is ``V[run, s[run]]``.
+
+    Reads and writes go through a flat view of the table at ``run * S + s``: one ``take`` (or
+    one assignment), several times cheaper than indexing with two arrays on every step of a
+    lockstep loop, with the same numbers. ``E[s] += x`` adds ``x`` to each run's entry.
+
+    Parameters
+    ----------
+    table : ndarray, shape (runs, S), C-contiguous
+        The table (``V``, or traces ``z``), changed in place by writes.
+
+    Examples
+    --------
+    >>> V = np.zeros((2, 3))
+    >>> V_at = Entries(V)
+    >>> V_at[np.array([2, 0])] += 1.0
+    >>> V.tolist()
+    [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
+    """
+
+    def __init__(self, table: np.ndarray):
+        if table.ndim != 2 or not table.flags.c_contiguous:
+            raise ValueError("Entries needs a C-contiguous (runs, S) array")
+        self.flat = table.reshape(-1)
+        self.row0 = np.arange(table.shape[0]) * table.shape[1]
+
+    def __getitem__(self, s: np.ndarray) -> np.ndarray:
+        """``table[run, s[run]]`` of every run (a copy)."""
+        return self.flat.take(self.row0 + s)
+
+    def __setitem__(self, s: np.ndarray, value: Any) -> None:
+        """``table[run, s[run]] = value[run]`` for every run."""
+        self.flat[self.row0 + s] = value
+
+
 def quiet() -> np.errstate:
     """Diverging values become inf and nan as data, without RuntimeWarnings.
 

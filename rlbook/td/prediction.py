@@ -38,6 +38,7 @@ from rlbook._validation import RNGLike, as_column, take_runs
 from rlbook.engine.episodes import Transition
 from rlbook.engine.learn import same_for_all, weighted_sums
 from rlbook.engine.prediction import (
+    Entries,
     PredictionLoop,
     apply_in_order,
     backward_sum,
@@ -46,11 +47,6 @@ from rlbook.engine.prediction import (
 )
 from rlbook.engine.traces import bump, check_trace
 from rlbook.results import PredictionResult
-
-
-def _visit(z: np.ndarray, run: np.ndarray, s: np.ndarray, trace: str, alpha: Any) -> None:
-    """Add the visit of S to the (already decayed) traces z of every run, in place."""
-    z[run, s] = bump(z[run, s], trace, alpha)
 
 
 @shared_docs
@@ -139,22 +135,24 @@ def prediction(
     )
     alpha, lam = loop.setup.step_size("alpha", alpha), loop.setup.probability("lam", lam)
     trace = check_trace(trace)
-    V, run, gamma = loop.V, loop.run, loop.gamma
+    V, gamma = loop.V, loop.gamma
     decay = as_column(gamma * lam)  # gamma lam (of each run), for the rows of z
     z = np.zeros_like(V) if np.any(lam > 0) else None
     step_to = np.zeros_like(V) if offline else V  # where the increments go
     params = {"alpha": alpha, "lam": lam, "trace": trace, "offline": bool(offline)}
+    V_at, to_at = Entries(V), Entries(step_to)  # V_at[S] is V[run, S] of every run
+    z_at = None if z is None else Entries(z)
     with quiet():
         while loop.running:
             step = loop.step()  # A ~ pi(. | S); take A, observe R, S'
             S, R, S_next = step.s, step.r, step.s_next
-            delta = R + gamma * ~step.terminated * V[run, S_next] - V[run, S]  # the TD error
+            delta = R + gamma * ~step.terminated * V_at[S_next] - V_at[S]  # the TD error
             delta = np.where(step.active, delta, 0.0)
-            if z is None:
-                step_to[run, S] += alpha * delta  # V(S) <- V(S) + alpha delta
+            if z is None or z_at is None:  # TD(0): no traces
+                to_at[S] += alpha * delta  # V(S) <- V(S) + alpha delta
             else:
                 z *= decay  # z <- gamma lam z
-                _visit(z, run, S, trace, alpha)  # z(S) <- bump(z(S)): engine.traces.bump
+                z_at[S] = bump(z_at[S], trace, alpha)  # z(S) <- bump(z(S)): engine.traces.bump
                 step_to += (alpha * delta)[:, None] * z  # V <- V + alpha delta z
                 z[step.done] = 0.0  # traces start at 0 in every episode
             if offline and step.done.any():
@@ -162,10 +160,12 @@ def prediction(
                 step_to[step.done] = 0.0
             loop.record(step)
             if loop.compact():  # the finished runs are no longer stepped: cut their state
-                V, run, gamma = loop.V, loop.run, loop.gamma
+                V, gamma = loop.V, loop.gamma
                 alpha, decay = loop.keep(alpha), loop.keep(decay)
                 z = None if z is None else loop.keep(z)
                 step_to = loop.keep(step_to) if offline else V
+                V_at, to_at = Entries(V), Entries(step_to)
+                z_at = None if z is None else Entries(z)
     return loop.result("prediction", params)
 
 
@@ -257,6 +257,7 @@ def n_step_prediction(
     undiscounted = np.ndim(gamma) == 0 and gamma == 1
     P, P_buf = np.zeros(run.size), np.zeros((N + 1, run.size))
     params = {"n": n, "alpha": alpha}
+    V_at = Entries(V)  # V_at[s] is V[run, s] of every run
     tick = 0
     with quiet():
         while loop.running:
@@ -270,16 +271,17 @@ def n_step_prediction(
             else:
                 start = N - 1 - tick % N  # discount: gamma^(n-1-m) at the slot of age m < n
                 rewards = weighted_sums(R_buf.T, weights[..., start : start + N])
-            G = rewards + gamma_n * ~step.terminated * V[run, step.s_next]
+            G = rewards + gamma_n * ~step.terminated * V_at[step.s_next]
             s_tau = S_buf[(tick + 1 - n_) % N, run]  # S_tau, tau = t - n + 1
-            delta = np.where(step.active & (step.t >= n_ - 1), G - V[run, s_tau], 0.0)
-            V[run, s_tau] += alpha * delta
+            delta = np.where(step.active & (step.t >= n_ - 1), G - V_at[s_tau], 0.0)
+            V_at[s_tau] += alpha * delta  # V(S_tau) <- V(S_tau) + alpha [G - V(S_tau)]
             if N > 1 and step.done.any():
                 _n_step_tail(V, step, S_buf, R_buf, tick, gamma, alpha, n_)
             loop.record(step)
             tick += 1
             if loop.compact():  # the finished runs are no longer stepped: cut their state
                 V, run, gamma = loop.V, loop.run, same_for_all(loop.gamma)
+                V_at = Entries(V)
                 alpha, n_, gamma_n = loop.keep(alpha), loop.keep(n_), loop.keep(gamma_n)
                 S_buf, R_buf = S_buf[:, loop.kept], R_buf[:, loop.kept]
                 P, P_buf = loop.keep(P), P_buf[:, loop.kept]
@@ -584,15 +586,16 @@ def true_online_prediction(
     z = np.zeros_like(V)
     V_old = np.zeros(run.size)
     params = {"lam": lam, "alpha": alpha}
+    V_at, z_at = Entries(V), Entries(z)  # V_at[s] is V[run, s] of every run
     with quiet():
         while loop.running:
             step = loop.step()
-            v, v_next = V[run, step.s], np.where(step.terminated, 0.0, V[run, step.s_next])
+            v, v_next = V_at[step.s], np.where(step.terminated, 0.0, V_at[step.s_next])
             delta = step.r + gamma * v_next - v
             z *= decay
-            z[run, step.s] = (1.0 - alpha) * z[run, step.s] + 1.0
+            z_at[step.s] = (1.0 - alpha) * z_at[step.s] + 1.0
             V += np.where(step.active, alpha * (delta + v - V_old), 0.0)[:, None] * z
-            V[run, step.s] -= np.where(step.active, alpha * (v - V_old), 0.0)
+            V_at[step.s] -= np.where(step.active, alpha * (v - V_old), 0.0)
             V_old = np.where(step.done, 0.0, v_next)
             z[step.done] = 0.0
             loop.record(step)
@@ -600,4 +603,5 @@ def true_online_prediction(
                 V, run, gamma = loop.V, loop.run, loop.gamma
                 alpha, decay = loop.keep(alpha), loop.keep(decay)
                 z, V_old = loop.keep(z), loop.keep(V_old)
+                V_at, z_at = Entries(V), Entries(z)
     return loop.result("true_online_prediction", params)
