@@ -538,8 +538,9 @@ class Dropping:
     """Every run's table while a control loop stops stepping its finished runs.
 
     The loop's ``Table`` holds the runs still stepped; :meth:`drop` writes the rows of the
-    runs that are done into the table of all runs and returns the kept slots (or None);
-    :meth:`table` gives every run's values at the end.
+    runs that are done into the table of all runs, cuts the table and the behaviour's
+    exploration rates to the others, and returns the kept slots for the method's own per-run
+    state; :meth:`table` gives every run's values at the end.
 
     Parameters
     ----------
@@ -547,12 +548,14 @@ class Dropping:
         The lockstep loop.
     Q : Table
         The action values of every run, before the loop starts.
+    behave : Behaviour
+        The behaviour policy, whose per-run exploration rates are cut with the runs.
     """
 
-    def __init__(self, loop: Any, Q: Table):
-        self.loop, self.all, self.ids = loop, Q.values, loop.ids
+    def __init__(self, loop: Any, Q: Table, behave: Behaviour):
+        self.loop, self.all, self.ids, self.behave = loop, Q.values, loop.ids, behave
 
-    def drop(self, Q: Table) -> np.ndarray | None:
+    def drop(self, Q: Table) -> tuple[Table, np.ndarray | None]:
         """Drop the finished runs if half of them are (:meth:`Episodes.drop_finished`).
 
         Parameters
@@ -562,14 +565,17 @@ class Dropping:
 
         Returns
         -------
-        ndarray of int or None
-            The slots kept: the caller cuts ``Q`` and its per-run state with them.
+        (Table, ndarray of int or None)
+            The tables of the runs still stepped (``Q`` itself when none were dropped), and
+            the slots kept (None when none were dropped), for the caller's per-run state.
         """
         slots = self.loop.drop_finished()
-        if slots is not None:
-            self.all[self.ids] = Q.values
-            self.ids = self.loop.ids
-        return slots
+        if slots is None:
+            return Q, None
+        self.all[self.ids] = Q.values
+        self.ids = self.loop.ids
+        self.behave.keep(slots)
+        return Table(Q.values[slots]), slots
 
     def table(self, Q: Table) -> np.ndarray:
         """Every run's values, with the loop's current tables ``Q`` written in.

@@ -163,9 +163,7 @@ class PredictionLoop:
         number or ndarray
             ``value[kept]``, or ``value`` itself when it is one number.
         """
-        if np.ndim(value) == 0 or self.kept is None:
-            return value
-        return value[self.kept]
+        return value if self.kept is None else _learn.keep_runs(value, self.kept)
 
     def result(self, method: str, params: dict) -> PredictionResult:
         """Package the estimates and the loop's records.

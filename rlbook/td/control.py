@@ -136,7 +136,7 @@ def _sarsa(
     Q = TracedTable(Q0) if traces else Table(Q0)
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
-    dropping = None if isinstance(Q, TracedTable) else _learn.Dropping(loop, Q)
+    dropping = None if isinstance(Q, TracedTable) else _learn.Dropping(loop, Q, behave)
     a = behave(Q.rows(loop.s), loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
     while loop.running:
         step = loop.step(a)  # take A, observe R, S' (for every run at once)
@@ -153,11 +153,9 @@ def _sarsa(
         else:
             Q.add(S, A, alpha * delta)  # Q(S, A) <- Q(S, A) + alpha delta
         a = _learn.first_actions(a_next, Q, behave, loop, step, q)  # S <- S'; A <- A'
-        kept = None if dropping is None else dropping.drop(Q)
-        if kept is not None:  # the finished runs are no longer stepped: cut their state
-            Q, a = Table(Q.values[kept]), a[kept]
-            alpha, gamma = _learn.keep_runs(alpha, kept), _learn.keep_runs(gamma, kept)
-            behave.keep(kept)
+        Q, kept = (Q, None) if dropping is None else dropping.drop(Q)  # runs done: not stepped
+        if kept is not None:
+            a, alpha, gamma = (_learn.keep_runs(x, kept) for x in (a, alpha, gamma))
     return (Q.table() if dropping is None else dropping.table(Q)), loop
 
 
@@ -196,7 +194,7 @@ def _off_policy_control(
     behave = Behaviour(epsilon, _learn.action_mask(env), rng)
     loop = setup.episodes_loop()
     params = {"alpha": alpha, "epsilon": epsilon, "gamma": gamma}
-    dropping = _learn.Dropping(loop, Q)
+    dropping = _learn.Dropping(loop, Q, behave)
     while loop.running:
         q = Q.rows(loop.s)  # Q(S, .)
         a = behave(q, loop.s, loop.episode)  # A ~ epsilon-greedy(Q) at S
@@ -206,11 +204,9 @@ def _off_policy_control(
         target = R + gamma * ~step.terminated * v_next  # v_next: max_a Q(S', a), or E_pi Q(S', .)
         delta = target - Q.pick(q, a)
         Q.add(S, A, alpha * delta * step.active)  # Q(S, A) <- Q(S, A) + alpha delta
-        kept = dropping.drop(Q)
-        if kept is not None:  # the finished runs are no longer stepped: cut their state
-            Q = Table(Q.values[kept])
+        Q, kept = dropping.drop(Q)  # the finished runs are no longer stepped
+        if kept is not None:
             alpha, gamma = _learn.keep_runs(alpha, kept), _learn.keep_runs(gamma, kept)
-            behave.keep(kept)
     return _learn.control_result(name, params, dropping.table(Q), loop, setup)
 
 

@@ -143,7 +143,7 @@ def n_step_sarsa(
     powers = _powers(gamma, n_, N)  # gamma^0, ..., gamma^N (0 past each run's own n)
     discount, gamma_n = powers[..., :N], _gamma_power(gamma, n_)
     params = {"n": n, "alpha": alpha, "epsilon": epsilon, "gamma": setup.gamma}
-    dropping = _learn.Dropping(loop, Q)
+    dropping = _learn.Dropping(loop, Q, behave)
     a = behave(Q.rows(loop.s), loop.s, loop.episode)
     while loop.running:
         step = loop.step(a)
@@ -163,18 +163,16 @@ def n_step_sarsa(
                 Q, S, A, R, step, a_boot, n=n_, alpha=alpha, gamma=gamma, powers=powers
             )
         a = _learn.first_actions(a_next, Q, behave, loop, step, q)
-        kept = dropping.drop(Q)
-        if kept is not None:  # the finished runs are no longer stepped: cut their state
-            Q, a = Table(Q.values[kept]), a[kept]
-            n_, alpha, gamma, gamma_n = (
-                _learn.keep_runs(x, kept) for x in (n_, alpha, gamma, gamma_n)
+        Q, kept = dropping.drop(Q)  # the finished runs are no longer stepped
+        if kept is not None:
+            a, n_, alpha, gamma, gamma_n = (
+                _learn.keep_runs(x, kept) for x in (a, n_, alpha, gamma, gamma_n)
             )
             if powers.ndim == 2:  # one row of weights per run
                 powers = powers[kept]
                 discount = powers[..., :N]
             for window in (S, A, R):
                 window.keep(kept)
-            behave.keep(kept)
     return _learn.control_result("n_step_sarsa", params, dropping.table(Q), loop, setup)
 
 
